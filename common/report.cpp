@@ -39,7 +39,8 @@ nlohmann::json to_json(const RunReport& r) {
                              {"instance", s.instance},
                              {"state", s.state},
                              {"message", s.message},
-                             {"rejected_samples", s.rejected_samples}});
+                             {"rejected_samples", s.rejected_samples},
+                             {"repaired_inputs", s.repaired_inputs}});
   }
   const LatencyStats lat = latency_stats(r.step_latency_us);
   j["timing"] = {
@@ -50,6 +51,12 @@ nlohmann::json to_json(const RunReport& r) {
       {"step_latency_us", {{"median", lat.median_us}, {"p99", lat.p99_us}, {"max", lat.max_us}}},
       {"late_steps", r.late_steps},
       {"max_lateness_ms", r.max_lateness_ms}};
+  if (!r.lateness_ms.empty()) {
+    // The same order statistics as the latency (the function is unit-agnostic).
+    const LatencyStats late = latency_stats(r.lateness_ms);
+    j["timing"]["lateness_ms"] = {
+        {"p50", late.median_us}, {"p99", late.p99_us}, {"max", late.max_us}};
+  }
   for (const auto& [k, v] : r.extra.items()) j[k] = v;
   return j;
 }

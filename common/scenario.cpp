@@ -58,7 +58,7 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& name) {
   }
 
   const YamlFields run = top.child("run");
-  run.only_keys({"dt_s", "duration_s", "pacing", "real_time_factor", "window_steps"});
+  run.only_keys({"dt_s", "duration_s", "pacing", "real_time_factor", "window_steps", "max_lag_s"});
   s.dt_s = run.number("dt_s", 1e-5, 0.1);
   s.duration_s = run.number("duration_s", 0.0, 1e5);
   const double steps = std::round(s.duration_s / s.dt_s);
@@ -75,6 +75,12 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& name) {
   } else if (pacing == "factor") {
     s.pacing.mode = PacingMode::kFactor;
     s.pacing.real_time_factor = run.number("real_time_factor", 1e-3, 1e3);
+  }
+  if (run.has("max_lag_s")) {
+    if (s.pacing.mode == PacingMode::kAsFastAsPossible)
+      throw ConfigError(name, "run.max_lag_s",
+                        "applies to paced runs only: set run.pacing to real_time or factor");
+    s.pacing.max_lag_s = run.number("max_lag_s", 0.001, 3600);
   }
 
   if (const auto d = top.optional_child("deadlines")) {

@@ -3,31 +3,36 @@
 # services, loopback UDP for monitors), and leaves the run folder out/<run-id>/ with report.json
 # and the recorded topics. Last line of output: the run folder.
 #
-#   deploy/run.sh [SCENARIO] [--domain N] [--profile FILE.xml] [--pin] [--secure [DIR]]
+#   deploy/run.sh [SCENARIO] [--domain N] [--profile FILE.xml] [--pin] [--realtime] [--secure [DIR]]
 #
 # --secure: DDS Security on (authentication, access control, encryption; README "Security")
 # with the identities in DIR (default deploy/security/generated, made by
 # deploy/security/make-certs.sh when it does not exist yet).
 # --pin: rotor and airframe (the step's critical path) on CPU 0, the other processes on CPU 1
-# (measured 20-25 % faster steps on a 2-core machine: no cross-CPU wake-ups on the critical path).
-# Environment: HELIFLEX_DOMAIN_ID (default 0). Ctrl-C stops every process cleanly.
+# (no cross-CPU wake-ups on the critical path; README "Lockstep cost with the Bo 105").
+# --realtime: rotor, airframe and controls at SCHED_FIFO 50, the supervisor at 40, memory locked
+# (needs root or CAP_SYS_NICE; refused, the run goes on at normal priority with a warning).
+# Environment: HELIFLEX_DOMAIN_ID (default 0); HELIFLEX_NO_BUILD=1 skips the build step.
+# Ctrl-C stops every process cleanly.
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 scenario="$root/deploy/scenarios/default.yaml"
 domain="${HELIFLEX_DOMAIN_ID:-0}"
 profile_args=()
 pin=0
+realtime=0
 secure_dir=""
 while [ $# -gt 0 ]; do
   case "$1" in
     --domain) domain="$2"; shift 2 ;;
     --profile) profile_args=(--profile "$2"); shift 2 ;;
     --pin) pin=1; shift ;;
+    --realtime) realtime=1; shift ;;
     --secure)
       secure_dir="$root/deploy/security/generated"
       if [ $# -ge 2 ] && [ -d "$2" ]; then secure_dir="$(cd "$2" && pwd)"; shift; fi
       shift ;;
-    -h|--help) sed -n '2,16p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,19p' "$0"; exit 0 ;;
     *) scenario="$1"; shift ;;
   esac
 done
@@ -35,7 +40,8 @@ if [ ! -f "$scenario" ]; then
   echo "deploy/run.sh: scenario file '$scenario' does not exist" >&2
   exit 2
 fi
-"$root/deploy/build.sh" >/dev/null
+# HELIFLEX_NO_BUILD=1: use build/bin as it is (the tests of this script).
+[ "${HELIFLEX_NO_BUILD:-0}" = 1 ] || "$root/deploy/build.sh" >/dev/null
 bin="$root/build/bin"
 common=(--domain "$domain" "${profile_args[@]}" ${HELIFLEX_DDS_LOG:+--dds-log "$HELIFLEX_DDS_LOG"})
 if [ -n "$secure_dir" ]; then
@@ -47,6 +53,10 @@ if [ -n "$secure_dir" ]; then
   fi
   common+=(--security "$secure_dir")
 fi
+
+rt_service=()
+rt_supervisor=()
+if [ "$realtime" = 1 ]; then rt_service=(--realtime 50); rt_supervisor=(--realtime 40); fi
 
 pids=()
 # Waits until every started process has exited, at most 5 s.
@@ -89,14 +99,14 @@ start_run() {
   pids=()
   for svc in rotor airframe controls; do
     c=0; [ "$svc" = controls ] && c=1
-    $(cpu $c) "$bin/heliflex-$svc" "${common[@]}" --wait-config-s 60 >"$out/logs/$svc.log" 2>&1 &
+    $(cpu $c) "$bin/heliflex-$svc" "${common[@]}" "${rt_service[@]}" --wait-config-s 60 >"$out/logs/$svc.log" 2>&1 &
     pids+=($!)
     space
   done
   $(cpu 1) "$bin/heliflex-monitor" "${common[@]}" --out "$out" --wait-s 60 >"$out/logs/monitor.log" 2>&1 &
   pids+=($!)
   space
-  $(cpu 1) "$bin/heliflex-supervisor" "${common[@]}" --scenario "$scenario" --out "$out" --run-id "$run_id" \
+  $(cpu 1) "$bin/heliflex-supervisor" "${common[@]}" "${rt_supervisor[@]}" --scenario "$scenario" --out "$out" --run-id "$run_id" \
     --require-monitor 2>&1 | tee "$out/logs/supervisor.log" >&2 &
   sup=$!
   pids+=($sup)
@@ -124,6 +134,11 @@ wait_all
 cleanup
 # Shared-memory segments of processes that did not exit cleanly (only unused ones are removed).
 command -v fastdds >/dev/null && fastdds shm clean >/dev/null 2>&1 || true
+# Data-sharing segments no live process maps (fastdds shm clean does not know them).
+for f in /dev/shm/fast_datasharing_*; do
+  [ -e "$f" ] && ! grep -qs "$f" /proc/[0-9]*/maps && rm -f "$f"
+done
+true
 set -e
 "$bin/heliflex-report" "$out" >&2 || true
 echo "$out"

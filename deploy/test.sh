@@ -14,4 +14,9 @@ set -e
 # Tests that kill processes use UDP; any shared-memory segment left by a process that did not
 # exit cleanly is removed here (fastdds removes only segments no live process uses).
 command -v fastdds >/dev/null && fastdds shm clean >/dev/null 2>&1 || true
+# Data-sharing segments no live process maps (fastdds shm clean does not know them).
+for f in /dev/shm/fast_datasharing_*; do
+  [ -e "$f" ] && ! grep -qs "$f" /proc/[0-9]*/maps && rm -f "$f"
+done
+true
 exit $rc

@@ -37,6 +37,11 @@ heliflex_process_tests(integration_tests integration/lockstep_test.cpp
   integration/modes_cli_test.cpp integration/trim_dds_test.cpp)
 gtest_discover_tests(integration_tests PROPERTIES LABELS integration TIMEOUT 240)
 
+# deploy/run.sh as a user runs it (--realtime, --pin), on domain 165.
+add_test(NAME deploy.run_sh
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/integration/run_sh_test.sh ${CMAKE_SOURCE_DIR} 165)
+set_tests_properties(deploy.run_sh PROPERTIES LABELS integration TIMEOUT 180)
+
 # Security and input-rejection tests, serial: DDS Security's start-up (handshakes, key
 # exchange) is the part of Fast DDS 2.9.1 that fails under load (README "Security").
 heliflex_process_tests(security_tests integration/security_test.cpp)

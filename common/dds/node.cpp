@@ -218,8 +218,9 @@ int depth_of(QosClass q) {
     case QosClass::kGrant:
       return 4;
     case QosClass::kData:
-      return 256;
+      return 1024;
     case QosClass::kTrim:
+    case QosClass::kRepair:
       return 16;
   }
   return 1;
@@ -245,12 +246,33 @@ fdds::DataWriter* Node::writer(const std::string& topic_name, const fdds::TypeSu
       asynchronous ? fdds::ASYNCHRONOUS_PUBLISH_MODE : fdds::SYNCHRONOUS_PUBLISH_MODE;
   q.data_sharing().off();
   if (qc == QosClass::kData) {
-    // Lockstep data: readers send only negative acknowledgements, so a stopped or slow reader
-    // (a monitor) costs the writer no acknowledgement bookkeeping. A sample stays repairable
-    // for keep_duration; a reader that is further behind loses it (it cannot stall the run).
-    q.reliable_writer_qos().disable_positive_acks.enabled = true;
-    q.reliable_writer_qos().disable_positive_acks.duration =
-        eprosima::fastrtps::Duration_t(0, 500'000'000);
+    // Lockstep data. Positive acknowledgements stay on: with disable_positive_acks, a matched
+    // best-effort reader (any outside subscriber may choose one) aborts this process in Fast DDS
+    // 2.9.1 (StatefulWriter.cpp:446; fastdds-notes.md). KEEP_LAST never blocks the writer: a
+    // stopped reliable reader only loses what falls out of the 1024 samples (256 were too few
+    // for a secure monitor on a loaded machine: it lost 71 AirframeState samples of 10000 in a
+    // full ctest run, 2026-12-16).
+    // Fast DDS restarts a reliable reader's NACK-suppression timer on every sample sent to it;
+    // with the default duration (0) the timer has always fired already, so every sample wakes
+    // the event thread, which then contends for this writer's mutex (perf, 2026-12-16,
+    // two-mass with a monitor attached: 5.7 voluntary context switches per step in the rotor;
+    // 0.7-1.0 with 10 ms). A NACK for a sample sent in the last 10 ms is ignored: a monitor's
+    // repair comes one heartbeat later.
+    q.reliable_writer_qos().times.nackSupressionDuration =
+        eprosima::fastrtps::Duration_t(0, 10'000'000);
+    // No heartbeat piggybacked on each sample (KEEP_LAST keeps the history full, so Fast DDS
+    // would add one to every sample, and every reliable reader would answer every sample):
+    // monitors acknowledge on the 20 ms periodic heartbeat. With piggybacks a secure monitor,
+    // acknowledging every sample of every topic, fell behind and lost RotorState samples (2 of
+    // 3 runs of Secure.OutsidersCannotReadOrInject, 2026-12-16; 0 of 3 without, and the test
+    // took 20-25 s instead of 30-50 s).
+    q.reliable_writer_qos().disable_heartbeat_piggyback = true;
+    // No data-sharing: measured 2026-12-16, a data-sharing writer of Fast DDS 2.9.1 ran out of
+    // pool for good (every write RETCODE_OUT_OF_RESOURCES) when outside reliable readers joined
+    // and left a run (3 of 7 runs of Rejection.ForeignBadStepAndNonFiniteSamplesAreCountedNotUsed,
+    // 2 of 5 with extra_samples 256; 0 of 5 without data-sharing). An outside reader must not be
+    // able to do that, so the step inputs take the shared-memory transport (the types are
+    // bounded, so data-sharing can be switched on with a Fast DDS without the failure).
   }
   fdds::DataWriter* w = publisher_->create_datawriter(topic(topic_name, type), q);
   if (!w) throw std::runtime_error("cannot create writer for " + topic_name);
@@ -270,8 +292,8 @@ fdds::DataReader* Node::reader(const std::string& topic_name, const fdds::TypeSu
   q.resource_limits().max_samples_per_instance = depth_of(qc);
   q.resource_limits().max_samples = depth_of(qc) * (qc == QosClass::kState ? 64 : 1);
   q.reliable_reader_qos().times.heartbeatResponseDelay = eprosima::fastrtps::Duration_t(0, 0);
-  if (qc == QosClass::kData) q.reliable_reader_qos().disable_positive_ACKs.enabled = true;
   q.data_sharing().off();
+  // Best effort for the step's own inputs: one wake-up per hop, no acknowledgements.
   fdds::DataReader* r = subscriber_->create_datareader(topic(topic_name, type), q);
   if (!r) throw std::runtime_error("cannot create reader for " + topic_name);
   return r;

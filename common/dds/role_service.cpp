@@ -2,12 +2,15 @@
 
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <array>
+#include <cstring>
 #include <exception>
 #include <fastdds/dds/core/condition/GuardCondition.hpp>
 #include <map>
 #include <mutex>
 #include <optional>
+#include <string_view>
 
 #include "heliflex/dds/convert.hpp"
 #include "heliflex/dds/service_base.hpp"
@@ -51,40 +54,148 @@ class StepRing {
   std::array<S, 512> ring_{};
 };
 
+// A step input (ControlInputs, AirframeState, RotorLoads) as its consumer sees it: the
+// best-effort reader on the step's path, the reliable repair twin that answers re-requests, the
+// samples by step, and what gap detection and re-requests need.
+template <class S, class Msg, class PST>
+struct InputPort {
+  using Sample = S;
+  InputPort(Node& n, const char* t, const char* repair_topic)
+      : topic(t),
+        reader(n, t, QosClass::kData, /*best_effort=*/true),
+        repair(n, repair_topic, QosClass::kRepair) {
+    ring.clear();
+  }
+  const char* topic;
+  Reader<Msg, PST> reader;
+  Reader<Msg, PST> repair;
+  StepRing<S> ring;
+  Msg msg;
+  std::int64_t latest = -1;          // highest step seen on the best-effort path (this run)
+  std::int64_t requested_step = -1;  // last step re-requested, and when
+  SteadyClock::time_point requested_at{};
+  std::int64_t blocked_step = -1;  // step for which this port alone was missing, since when
+  SteadyClock::time_point blocked_since{};
+};
+
+// A step output as its producer keeps it: the writer, the repair twin, the samples it wrote by
+// step (so that a re-request within the last 512 steps can be answered).
+template <class S, class Msg, class PST>
+struct OutputPort {
+  OutputPort(Node& n, const char* t, const char* repair_topic)
+      : topic(t), writer(n, t, QosClass::kData), repair(n, repair_topic, QosClass::kRepair) {
+    history.clear();
+  }
+  void write(const S& s, const std::string& run_id) {
+    history.put(s);
+    to_idl(s, run_id, msg);
+    const int rc = writer.write_code(msg);
+    if (rc != 0 && ++failed_writes <= 3)
+      spdlog::error("{}: write of step {} failed, code {} (readers get it on request)", topic,
+                    s.step, rc);
+  }
+  // Answers a re-request from the history; false if step `k` was not computed (yet).
+  bool answer(std::int64_t k, const std::string& run_id) {
+    const S* s = history.get(k);
+    if (!s) return false;
+    to_idl(*s, run_id, msg);
+    repair.write(msg);
+    return true;
+  }
+  const char* topic;
+  Writer<Msg, PST> writer;
+  Writer<Msg, PST> repair;
+  StepRing<S> history;
+  Msg msg;
+  long long failed_writes = 0;
+};
+
+using ControlsIn =
+    InputPort<ControlSample, heliflex::ControlInputs, heliflex::ControlInputsPubSubType>;
+using AirframeIn =
+    InputPort<AirframeSample, heliflex::AirframeState, heliflex::AirframeStatePubSubType>;
+using LoadsIn = InputPort<RotorLoadsSample, heliflex::RotorLoads, heliflex::RotorLoadsPubSubType>;
+using ControlsOut =
+    OutputPort<ControlSample, heliflex::ControlInputs, heliflex::ControlInputsPubSubType>;
+using AirframeOut =
+    OutputPort<AirframeSample, heliflex::AirframeState, heliflex::AirframeStatePubSubType>;
+using LoadsOut = OutputPort<RotorLoadsSample, heliflex::RotorLoads, heliflex::RotorLoadsPubSubType>;
+
+template <std::size_t N>
+std::array<std::int64_t, N> make_unset() {
+  std::array<std::int64_t, N> a{};
+  a.fill(-1);
+  return a;
+}
+
+// A step input is re-requested when a later step of its topic arrived first (at once), or when
+// it alone has been missing this long (its writer may still be computing: a request for a step
+// not yet computed is ignored), then again every kRepairAfter until it arrives. Not shorter:
+// with 3 ms, the 1.5-3 ms hops of a secure run were asked for again all the time, and the
+// repair traffic slowed the run and its monitor further (Secure.OutsidersCannotReadOrInject,
+// 2026-12-16). A sample lost on the cycle itself costs this much lateness.
+constexpr auto kRepairAfter = std::chrono::milliseconds(20);
+
+}  // namespace
+
+// --fault-drop-input: the named step inputs are discarded on arrival, as if the best-effort path
+// had lost them (test hook; the repair path must recover them).
+struct FaultDrops {
+  std::vector<std::pair<std::string, std::int64_t>> drops;  // topic short name, step
+  bool take(const char* topic, std::int64_t step) {
+    const char* shortname = std::strrchr(topic, '/');
+    shortname = shortname ? shortname + 1 : topic;
+    for (auto it = drops.begin(); it != drops.end(); ++it) {
+      if (it->second == step && it->first == shortname) {
+        drops.erase(it);
+        return true;
+      }
+    }
+    return false;
+  }
+};
+
+namespace {
+
 class RoleLoop {
  public:
-  RoleLoop(Role role, const CommonCli& cli, double wait_config_s)
+  RoleLoop(Role role, const CommonCli& cli, double wait_config_s, FaultDrops drops)
       : role_(role),
         name_(role_name(role)),
         wait_config_s_(wait_config_s),
+        drops_(std::move(drops)),
         node_(cli.dds, std::string("heliflex-") + role_name(role)),
         status_(node_, name_),
         peers_(node_),
         config_r_(node_, topic::kRunConfig, QosClass::kState),
         grant_r_(node_, topic::kStepGrant, QosClass::kGrant) {
-    controls_ring_.clear();
-    loads_ring_.clear();
-    airframe_ring_.clear();
     ws_.attach_condition(peers_.condition());
     ws_.attach_condition(config_r_.condition());
     ws_.attach_condition(grant_r_.condition());
     if (role_ == Role::kControls) {
-      controls_w_.emplace(node_, topic::kControlInputs, QosClass::kData);
+      controls_out_.emplace(node_, topic::kControlInputs, topic::kRepairControlInputs);
     } else {
-      controls_r_.emplace(node_, topic::kControlInputs, QosClass::kData);
-      ws_.attach_condition(controls_r_->condition());
+      controls_in_.emplace(node_, topic::kControlInputs, topic::kRepairControlInputs);
+      ws_.attach_condition(controls_in_->reader.condition());
+      ws_.attach_condition(controls_in_->repair.condition());
+      request_w_.emplace(node_, topic::kStepInputRequest, QosClass::kRepair);
     }
+    // Every producer of a step input answers re-requests for it.
+    request_r_.emplace(node_, topic::kStepInputRequest, QosClass::kRepair);
+    ws_.attach_condition(request_r_->condition());
     if (role_ == Role::kRotor) {
-      loads_w_.emplace(node_, topic::kRotorLoads, QosClass::kData);
+      loads_out_.emplace(node_, topic::kRotorLoads, topic::kRepairRotorLoads);
       rotor_state_w_.emplace(node_, topic::kRotorState, QosClass::kData);
       blade_w_.emplace(node_, topic::kBladeLoads, QosClass::kData);
-      airframe_r_.emplace(node_, topic::kAirframeState, QosClass::kData);
-      ws_.attach_condition(airframe_r_->condition());
+      airframe_in_.emplace(node_, topic::kAirframeState, topic::kRepairAirframeState);
+      ws_.attach_condition(airframe_in_->reader.condition());
+      ws_.attach_condition(airframe_in_->repair.condition());
     }
     if (role_ == Role::kAirframe) {
-      airframe_w_.emplace(node_, topic::kAirframeState, QosClass::kData);
-      loads_r_.emplace(node_, topic::kRotorLoads, QosClass::kData);
-      ws_.attach_condition(loads_r_->condition());
+      airframe_out_.emplace(node_, topic::kAirframeState, topic::kRepairAirframeState);
+      loads_in_.emplace(node_, topic::kRotorLoads, topic::kRepairRotorLoads);
+      ws_.attach_condition(loads_in_->reader.condition());
+      ws_.attach_condition(loads_in_->repair.condition());
     }
     // Trim (DESIGN.md section 4): rotor and airframe answer held evaluations; the airframe
     // takes the rotor's answer; every service flies from the trim result.
@@ -127,6 +238,8 @@ class RoleLoop {
       return finish(exit_code::kConfig, "");
     }
     n_steps_ = config_.n_steps();
+    paced_ = scenario_.pacing.mode != PacingMode::kAsFastAsPossible;
+    slot_s_ = config_.dt() / scenario_.pacing.real_time_factor;
     if (!match_endpoints())
       return finish(exit_code::kPeerFault, "endpoints not matched: " + unmatched_);
     status_.set_state(heliflex::SERVICE_READY);
@@ -162,9 +275,12 @@ class RoleLoop {
     return false;
   }
 
-  void wait_once() {
+  void wait_once(std::chrono::microseconds timeout = std::chrono::milliseconds(50)) {
     fdds::ConditionSeq active;
-    ws_.wait(active, eprosima::fastrtps::Duration_t(0, 50'000'000));
+    const auto us = std::max<long long>(timeout.count(), 0);
+    ws_.wait(active,
+             eprosima::fastrtps::Duration_t(static_cast<std::int32_t>(us / 1'000'000),
+                                            static_cast<std::uint32_t>(us % 1'000'000) * 1000u));
   }
 
   bool wait_for_command(heliflex::RunCommand cmd, double timeout_s) {
@@ -198,21 +314,32 @@ class RoleLoop {
         need("TrimEvaluation reader", trim_eval_r_->matched(), 2);
       }
     }
+    // Re-requests: each of rotor and airframe writes them (and reads its own), controls and
+    // the other service read them; the repair twins match their one consumer or two.
+    need("StepInputRequest reader", request_r_->matched(), 2);
+    if (request_w_) need("StepInputRequest writer", request_w_->matched(), 3);
     switch (role_) {
       case Role::kControls:
-        need("ControlInputs writer", controls_w_->matched(), 2 + m);
+        need("ControlInputs writer", controls_out_->writer.matched(), 2 + m);
+        need("repair ControlInputs writer", controls_out_->repair.matched(), 2);
         break;
       case Role::kRotor:
-        need("RotorLoads writer", loads_w_->matched(), 1 + m);
+        need("RotorLoads writer", loads_out_->writer.matched(), 1 + m);
+        need("repair RotorLoads writer", loads_out_->repair.matched(), 1);
         need("RotorState writer", rotor_state_w_->matched(), m);
         need("BladeLoads writer", blade_w_->matched(), m);
-        need("ControlInputs reader", controls_r_->matched(), 1);
-        need("AirframeState reader", airframe_r_->matched(), 1);
+        need("ControlInputs reader", controls_in_->reader.matched(), 1);
+        need("repair ControlInputs reader", controls_in_->repair.matched(), 1);
+        need("AirframeState reader", airframe_in_->reader.matched(), 1);
+        need("repair AirframeState reader", airframe_in_->repair.matched(), 1);
         break;
       case Role::kAirframe:
-        need("AirframeState writer", airframe_w_->matched(), 2 + m);
-        need("ControlInputs reader", controls_r_->matched(), 1);
-        need("RotorLoads reader", loads_r_->matched(), 1);
+        need("AirframeState writer", airframe_out_->writer.matched(), 2 + m);
+        need("repair AirframeState writer", airframe_out_->repair.matched(), 1);
+        need("ControlInputs reader", controls_in_->reader.matched(), 1);
+        need("repair ControlInputs reader", controls_in_->repair.matched(), 1);
+        need("RotorLoads reader", loads_in_->reader.matched(), 1);
+        need("repair RotorLoads reader", loads_in_->repair.matched(), 1);
         break;
     }
     return out;
@@ -231,9 +358,12 @@ class RoleLoop {
 
   // An input sample is used only if it belongs to this run, is for a step not yet computed and
   // not already received (the first sample of a step wins), and every value is finite. Anything
-  // else is counted (ServiceStatus.rejected_samples, report.json) and dropped.
+  // else is counted (ServiceStatus.rejected_samples, report.json) and dropped. A repair answer
+  // for a step already there or already computed is expected (the original arrived after all,
+  // or a second request was answered too) and dropped without counting; one that fills a
+  // missing step is counted as repaired.
   template <class S>
-  void accept_into(const std::string& run_id, const S& s, StepRing<S>& ring) {
+  bool accept_into(const std::string_view run_id, const S& s, StepRing<S>& ring, bool repair) {
     const char* why = nullptr;
     if (run_id != run_id_)
       why = "foreign run_id";
@@ -245,35 +375,62 @@ class RoleLoop {
       why = "non-finite value";
     if (!why) {
       ring.put(s);
-      return;
+      if (repair) {
+        repaired_steps_[static_cast<std::size_t>(repaired_) % repaired_steps_.size()] = s.step;
+        ++repaired_;
+        status_.set_repaired(static_cast<unsigned long long>(repaired_));
+        spdlog::info("step input recovered by re-request: step {}", s.step);
+      }
+      return true;
     }
+    // Duplicates of this run's valid samples are expected around a repair: the answer to a
+    // request when the original came after all, or the late original of a repaired step (a
+    // request is made after kRepairAfter, so a slow delivery is asked for too). Neither is
+    // counted; a stranger's sample is.
+    const bool duplicate = why[0] == 's' && all_finite(s) && (repair || ring_repaired(s.step));
+    if (duplicate) return false;
     count_rejected();
     if (rejected_ <= 3 || rejected_ % 1000 == 0)
       spdlog::warn("rejected sample #{} ({}: run '{}', step {})", rejected_, why, run_id, s.step);
+    return false;
+  }
+
+  // Whether step k of some input was filled by a repair (the last 64 repaired steps).
+  bool ring_repaired(std::int64_t k) const {
+    return std::find(repaired_steps_.begin(), repaired_steps_.end(), k) != repaired_steps_.end();
+  }
+
+  template <class Port>
+  void drain(Port& p) {
+    typename Port::Sample sample;
+    while (p.reader.take(p.msg)) {
+      from_idl(p.msg, sample);
+      if (!drops_.drops.empty() && drops_.take(p.topic, sample.step)) {
+        spdlog::warn("fault hook: {} step {} dropped as if lost", p.topic, sample.step);
+        continue;
+      }
+      // Only a sample that is used counts for gap detection: a stranger's sample for a far
+      // step must not make every later step look lost.
+      if (accept_into(std::string_view(p.msg.run_id().c_str()), sample, p.ring, false))
+        p.latest = std::max<std::int64_t>(p.latest, sample.step);
+    }
+    while (p.repair.take(p.msg)) {
+      from_idl(p.msg, sample);
+      accept_into(std::string_view(p.msg.run_id().c_str()), sample, p.ring, true);
+    }
   }
 
   void drain_inputs() {
-    if (controls_r_) {
-      ControlSample c;
-      while (controls_r_->take(controls_msg_)) {
-        from_idl(controls_msg_, c);
-        accept_into(controls_msg_.run_id(), c, controls_ring_);
-      }
-    }
-    if (airframe_r_) {
-      AirframeSample a;
-      while (airframe_r_->take(airframe_msg_)) {
-        from_idl(airframe_msg_, a);
-        accept_into(airframe_msg_.run_id(), a, airframe_ring_);
-      }
-    }
-    if (loads_r_) {
-      RotorLoadsSample l;
-      while (loads_r_->take(loads_msg_)) {
-        from_idl(loads_msg_, l);
-        accept_into(loads_msg_.run_id(), l, loads_ring_);
-      }
-    }
+    if (controls_in_) drain(*controls_in_);
+    if (airframe_in_) drain(*airframe_in_);
+    if (loads_in_) drain(*loads_in_);
+  }
+
+  // Paced runs: the wall-clock start of step k's slot, from this process's first grant (every
+  // service anchors there; they differ by a grant's delivery, tens of microseconds).
+  SteadyClock::time_point slot_start(std::int64_t k) const {
+    return anchor_ + std::chrono::duration_cast<SteadyClock::duration>(
+                         std::chrono::duration<double>(static_cast<double>(k) * slot_s_));
   }
 
   // Computes every step whose inputs are present; returns true if any progress was made.
@@ -282,25 +439,24 @@ class RoleLoop {
     const double dt = config_.dt();
     if (role_ == Role::kAirframe && !initial_published_ && grant_until_ >= 0) {
       current_airframe_ = airframe_->initial_state(config_.t0());
-      to_idl(current_airframe_, run_id_, airframe_msg_out_);
-      airframe_w_->write(airframe_msg_out_);
+      airframe_out_->write(current_airframe_, run_id_);
       initial_published_ = true;
       progress = true;
     }
     while (next_k_ <= grant_until_ && next_k_ < n_steps_) {
       const std::int64_t k = next_k_;
       const double t = config_.t0() + static_cast<double>(k) * dt;
+      const auto t_start = SteadyClock::now();
       if (role_ == Role::kControls) {
-        const ControlSample c = controls_->inputs(k, t);
-        to_idl(c, run_id_, controls_msg_out_);
-        controls_w_->write(controls_msg_out_);
+        // Paced: step k is released at its wall-clock slot (behind it: at once, catching up).
+        if (paced_ && t_start < slot_start(k)) break;
+        controls_out_->write(controls_->inputs(k, t), run_id_);
       } else if (role_ == Role::kRotor) {
-        const ControlSample* c = controls_ring_.get(k);
-        const AirframeSample* a = airframe_ring_.get(k);
+        const ControlSample* c = controls_in_->ring.get(k);
+        const AirframeSample* a = airframe_in_->ring.get(k);
         if (!c || !a) break;
         rotor_->step(*c, *a, k, t, dt, rotor_out_);
-        to_idl(rotor_out_.loads, run_id_, loads_msg_out_);
-        loads_w_->write(loads_msg_out_);  // the critical path: publish loads first
+        loads_out_->write(rotor_out_.loads, run_id_);  // the critical path: publish loads first
         to_idl(rotor_out_.state, run_id_, rotor_state_msg_out_);
         rotor_state_w_->write(rotor_state_msg_out_);
         if (!rotor_out_.blade_loads.empty()) {
@@ -308,14 +464,14 @@ class RoleLoop {
           blade_w_->write(blade_msg_out_);
         }
       } else {
-        const ControlSample* c = controls_ring_.get(k);
-        const RotorLoadsSample* l = loads_ring_.get(k);
+        const ControlSample* c = controls_in_->ring.get(k);
+        const RotorLoadsSample* l = loads_in_->ring.get(k);
         if (!c || !l) break;
         current_airframe_ = airframe_->step(*c, *l, k, t, dt);
-        to_idl(current_airframe_, run_id_, airframe_msg_out_);
-        airframe_w_->write(airframe_msg_out_);
+        airframe_out_->write(current_airframe_, run_id_);
       }
-      status_.set_step(k, t);
+      status_.set_step(
+          k, t, std::chrono::duration<double, std::micro>(SteadyClock::now() - t_start).count());
       ++next_k_;
       progress = true;
     }
@@ -325,10 +481,78 @@ class RoleLoop {
   std::string missing_input() const {
     if (role_ == Role::kControls) return "";
     std::string what;
-    if (!controls_ring_.get(next_k_)) what += "controls ";
-    if (role_ == Role::kRotor && !airframe_ring_.get(next_k_)) what += "airframe state ";
-    if (role_ == Role::kAirframe && !loads_ring_.get(next_k_)) what += "rotor loads ";
+    if (!controls_in_->ring.get(next_k_)) what += "controls ";
+    if (role_ == Role::kRotor && !airframe_in_->ring.get(next_k_)) what += "airframe state ";
+    if (role_ == Role::kAirframe && !loads_in_->ring.get(next_k_)) what += "rotor loads ";
     return what;
+  }
+
+  // Re-requests the missing input of step next_k_ (see kRepairAfter). Returns how long the loop
+  // may sleep before it should look again.
+  std::chrono::microseconds request_missing() {
+    const std::chrono::microseconds idle = std::chrono::milliseconds(50);
+    if (role_ == Role::kControls) {
+      if (!paced_ || next_k_ > grant_until_ || next_k_ >= n_steps_) return idle;
+      return std::chrono::duration_cast<std::chrono::microseconds>(slot_start(next_k_) -
+                                                                   SteadyClock::now());
+    }
+    if (next_k_ > grant_until_ || next_k_ >= n_steps_ || grant_until_ < 0) return idle;
+    const auto now = SteadyClock::now();
+    const bool have_controls = controls_in_->ring.get(next_k_) != nullptr;
+    const bool have_other = role_ == Role::kRotor ? airframe_in_->ring.get(next_k_) != nullptr
+                                                  : loads_in_->ring.get(next_k_) != nullptr;
+    std::chrono::microseconds sleep = idle;
+    auto check = [&](auto& port, bool have, bool others_present, SteadyClock::time_point due) {
+      if (have) return;
+      const bool gap = port.latest > next_k_;
+      if (others_present && port.blocked_step != next_k_) {
+        port.blocked_step = next_k_;
+        port.blocked_since = std::max(now, due);
+      }
+      const bool overdue = port.blocked_step == next_k_ && now - port.blocked_since >= kRepairAfter;
+      const bool again = port.requested_step != next_k_ || now - port.requested_at >= kRepairAfter;
+      if ((gap || overdue) && again) {
+        request_msg_.run_id(run_id_);
+        request_msg_.topic(port.topic);
+        request_msg_.step(next_k_);
+        request_msg_.requester(name_);
+        request_w_->write(request_msg_);
+        if (port.requested_step != next_k_)
+          spdlog::warn("{} of step {} missing ({}): asked its writer again", port.topic, next_k_,
+                       gap ? "a later step arrived first" : "overdue");
+        port.requested_step = next_k_;
+        port.requested_at = now;
+      }
+      sleep = std::min(sleep, std::chrono::duration_cast<std::chrono::microseconds>(kRepairAfter));
+    };
+    // Controls in a paced run are due at their slot, not before.
+    check(*controls_in_, have_controls, have_other,
+          paced_ ? slot_start(next_k_) : SteadyClock::time_point{});
+    if (role_ == Role::kRotor)
+      check(*airframe_in_, have_other, have_controls, SteadyClock::time_point{});
+    else
+      check(*loads_in_, have_other, have_controls, SteadyClock::time_point{});
+    return sleep;
+  }
+
+  // Answers re-requests for the step input this service writes.
+  void answer_requests() {
+    while (request_r_->take(request_in_)) {
+      if (std::string_view(request_in_.run_id().c_str()) != run_id_) continue;
+      const std::string_view t(request_in_.topic().c_str());
+      bool answered = false;
+      if (controls_out_ && t == controls_out_->topic)
+        answered = controls_out_->answer(request_in_.step(), run_id_);
+      else if (airframe_out_ && t == airframe_out_->topic)
+        answered = airframe_out_->answer(request_in_.step(), run_id_);
+      else if (loads_out_ && t == loads_out_->topic)
+        answered = loads_out_->answer(request_in_.step(), run_id_);
+      else
+        continue;  // another service's topic (or our own request)
+      if (answered)
+        spdlog::info("re-sent {} of step {} to {}", t, request_in_.step(),
+                     request_in_.requester().c_str());
+    }
   }
 
   void count_rejected() {
@@ -363,6 +587,7 @@ class RoleLoop {
         spdlog::info("run {} finished: {} steps", run_id_, next_k_);
         return finish(exit_code::kOk, "");
       }
+      if (grant_until_ < 0 && g.grant_until() >= 0) anchor_ = SteadyClock::now();
       if (g.grant_until() > grant_until_) grant_until_ = g.grant_until();
     }
     return std::nullopt;
@@ -487,6 +712,8 @@ class RoleLoop {
     try {
       drain_inputs();
       if (compute()) last_progress_ = SteadyClock::now();
+      // A gap seen here is asked for at once; the blocked-since time is taken at the arrival.
+      request_missing();
     } catch (...) {
       listener_failure_ = std::current_exception();
     }
@@ -497,8 +724,8 @@ class RoleLoop {
   class CriticalInputScope {
    public:
     explicit CriticalInputScope(RoleLoop& l) : loop_(l) {
-      if (loop_.airframe_r_) reader_cond_ = &loop_.airframe_r_->condition();
-      if (loop_.loads_r_) reader_cond_ = &loop_.loads_r_->condition();
+      if (loop_.airframe_in_) reader_cond_ = &loop_.airframe_in_->reader.condition();
+      if (loop_.loads_in_) reader_cond_ = &loop_.loads_in_->reader.condition();
       if (!reader_cond_) return;
       loop_.ws_.detach_condition(*reader_cond_);
       loop_.ws_.attach_condition(loop_.critical_guard_);
@@ -522,8 +749,8 @@ class RoleLoop {
 
    private:
     void set(fdds::DataReaderListener* l) {
-      if (loop_.airframe_r_) loop_.airframe_r_->set_listener(l);
-      if (loop_.loads_r_) loop_.loads_r_->set_listener(l);
+      if (loop_.airframe_in_) loop_.airframe_in_->reader.set_listener(l);
+      if (loop_.loads_in_) loop_.loads_in_->reader.set_listener(l);
     }
     RoleLoop& loop_;
     fdds::Condition* reader_cond_ = nullptr;
@@ -539,8 +766,9 @@ class RoleLoop {
       last_progress_ = SteadyClock::now();
     }
     CriticalInputScope critical(*this);
+    std::chrono::microseconds sleep = std::chrono::milliseconds(50);
     while (!g_stop_requested) {
-      wait_once();
+      wait_once(sleep);
       std::lock_guard<std::mutex> lk(step_mutex_);
       critical_guard_.set_trigger_value(false);  // what it announced is drained below
       if (listener_failure_) std::rethrow_exception(listener_failure_);
@@ -550,8 +778,10 @@ class RoleLoop {
         running = true;
         status_.set_state(heliflex::SERVICE_RUNNING);
       }
+      answer_requests();
       drain_inputs();
       if (compute()) last_progress_ = SteadyClock::now();
+      sleep = request_missing();
       if (next_k_ >= n_steps_ && !done_reported) {
         done_reported = true;
         status_.set_state(heliflex::SERVICE_DONE);
@@ -573,17 +803,26 @@ class RoleLoop {
   }
 
   void flush_writers() {
-    // Deliver the last samples to every reader (the monitor's recording), bounded in time.
-    if (controls_w_) controls_w_->wait_acked(0.5);
-    if (loads_w_) loads_w_->wait_acked(0.5);
-    if (rotor_state_w_) rotor_state_w_->wait_acked(0.5);
-    if (blade_w_) blade_w_->wait_acked(0.5);
-    if (airframe_w_) airframe_w_->wait_acked(0.5);
+    // Deliver the last samples to every reliable reader (the monitor's recording: a monitor
+    // that fell behind, e.g. decrypting a secure run, may still need repairs), within 2 s in
+    // all; a stopped or dead reader cannot hold the exit longer.
+    const auto until = SteadyClock::now() + std::chrono::seconds(2);
+    auto left = [&until] {
+      return std::max(0.0, std::chrono::duration<double>(until - SteadyClock::now()).count());
+    };
+    bool all = true;
+    if (controls_out_) all = controls_out_->writer.wait_acked(left()) && all;
+    if (loads_out_) all = loads_out_->writer.wait_acked(left()) && all;
+    if (airframe_out_) all = airframe_out_->writer.wait_acked(left()) && all;
+    if (rotor_state_w_) all = rotor_state_w_->wait_acked(left()) && all;
+    if (blade_w_) all = blade_w_->wait_acked(left()) && all;
+    if (!all) spdlog::warn("not every reader acknowledged the last samples within 2 s");
   }
 
   Role role_;
   std::string name_;
   double wait_config_s_;
+  FaultDrops drops_;
   // The critical-input listener's parts come before node_, so that they outlive the readers.
   CriticalInputListener critical_listener_{*this};
   fdds::GuardCondition critical_guard_;
@@ -594,14 +833,19 @@ class RoleLoop {
   PeerTracker peers_;
   Reader<heliflex::RunConfig, heliflex::RunConfigPubSubType> config_r_;
   Reader<heliflex::StepGrant, heliflex::StepGrantPubSubType> grant_r_;
-  std::optional<Writer<heliflex::ControlInputs, heliflex::ControlInputsPubSubType>> controls_w_;
-  std::optional<Reader<heliflex::ControlInputs, heliflex::ControlInputsPubSubType>> controls_r_;
-  std::optional<Writer<heliflex::RotorLoads, heliflex::RotorLoadsPubSubType>> loads_w_;
-  std::optional<Reader<heliflex::RotorLoads, heliflex::RotorLoadsPubSubType>> loads_r_;
+  std::optional<ControlsOut> controls_out_;
+  std::optional<ControlsIn> controls_in_;
+  std::optional<LoadsOut> loads_out_;
+  std::optional<LoadsIn> loads_in_;
+  std::optional<AirframeOut> airframe_out_;
+  std::optional<AirframeIn> airframe_in_;
+  std::optional<Writer<heliflex::StepInputRequest, heliflex::StepInputRequestPubSubType>>
+      request_w_;
+  std::optional<Reader<heliflex::StepInputRequest, heliflex::StepInputRequestPubSubType>>
+      request_r_;
+  heliflex::StepInputRequest request_msg_, request_in_;
   std::optional<Writer<heliflex::RotorState, heliflex::RotorStatePubSubType>> rotor_state_w_;
   std::optional<Writer<heliflex::BladeLoads, heliflex::BladeLoadsPubSubType>> blade_w_;
-  std::optional<Writer<heliflex::AirframeState, heliflex::AirframeStatePubSubType>> airframe_w_;
-  std::optional<Reader<heliflex::AirframeState, heliflex::AirframeStatePubSubType>> airframe_r_;
   std::optional<Reader<heliflex::TrimResult, heliflex::TrimResultPubSubType>> trim_result_r_;
   std::optional<Reader<heliflex::TrimPoint, heliflex::TrimPointPubSubType>> trim_point_r_;
   std::optional<Writer<heliflex::TrimEvaluation, heliflex::TrimEvaluationPubSubType>> trim_eval_w_;
@@ -620,6 +864,11 @@ class RoleLoop {
   bool initial_published_ = false;
   SteadyClock::time_point config_time_{};
   long long rejected_ = 0;
+  long long repaired_ = 0;
+  std::array<std::int64_t, 64> repaired_steps_ = make_unset<64>();
+  bool paced_ = false;                // run.pacing real_time or factor
+  double slot_s_ = 0;                 // wall seconds per step when paced
+  SteadyClock::time_point anchor_{};  // paced: start of step 0's slot (first grant here)
 
   std::unique_ptr<ControlsModel> controls_;
   std::unique_ptr<RotorModel> rotor_;
@@ -627,12 +876,6 @@ class RoleLoop {
   RotorOutput rotor_out_;
   AirframeSample current_airframe_;
 
-  StepRing<ControlSample> controls_ring_;
-  StepRing<AirframeSample> airframe_ring_;
-  StepRing<RotorLoadsSample> loads_ring_;
-  heliflex::ControlInputs controls_msg_, controls_msg_out_;
-  heliflex::AirframeState airframe_msg_, airframe_msg_out_;
-  heliflex::RotorLoads loads_msg_, loads_msg_out_;
   heliflex::RotorState rotor_state_msg_out_;
   heliflex::BladeLoads blade_msg_out_;
 };
@@ -650,6 +893,14 @@ int run_role_service(Role role, int argc, char** argv) {
                  "how long to wait for a run config from the supervisor (s)")
       ->capture_default_str()
       ->check(CLI::Range(0.1, 3600.0));
+  std::vector<std::string> drop_specs;
+  app.add_option("--fault-drop-input", drop_specs,
+                 "test hook: discard the step input TOPIC@STEP on arrival as if the best-effort "
+                 "path had lost it (TOPIC: ControlInputs, AirframeState or RotorLoads, one this "
+                 "service reads); repeatable")
+      ->type_name("TOPIC@STEP");
+  int realtime_priority = 0;
+  add_realtime_option(app, realtime_priority);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -658,11 +909,41 @@ int run_role_service(Role role, int argc, char** argv) {
   }
   setup_logging(name, cli.log_level);
   install_signal_handlers();
+  FaultDrops drops;
+  for (const std::string& spec : drop_specs) {
+    const auto at = spec.find('@');
+    const std::string t = spec.substr(0, at);
+    const bool reads = (t == "ControlInputs" && role != Role::kControls) ||
+                       (t == "AirframeState" && role == Role::kRotor) ||
+                       (t == "RotorLoads" && role == Role::kAirframe);
+    long long step = -1;
+    if (at != std::string::npos) {
+      try {
+        std::size_t used = 0;
+        step = std::stoll(spec.substr(at + 1), &used);
+        if (used != spec.size() - at - 1) step = -1;
+      } catch (const std::exception&) {
+        step = -1;
+      }
+    }
+    if (!reads || step < 0) {
+      spdlog::error(
+          "--fault-drop-input '{}': expected TOPIC@STEP with a step >= 0 and a topic "
+          "the {} service reads ({})",
+          spec, name,
+          role == Role::kRotor      ? "ControlInputs, AirframeState"
+          : role == Role::kAirframe ? "ControlInputs, RotorLoads"
+                                    : "none");
+      return exit_code::kConfig;
+    }
+    drops.drops.emplace_back(t, step);
+  }
+  if (realtime_priority > 0) apply_realtime(realtime_priority);
   try {
     validate(cli.dds);
     int rc = exit_code::kInternal;
     {
-      RoleLoop loop(role, cli, wait_config_s);
+      RoleLoop loop(role, cli, wait_config_s, std::move(drops));
       rc = loop.run();
       arm_exit_watchdog(rc);  // the DDS teardown below may not hold the process
     }

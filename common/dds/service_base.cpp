@@ -1,10 +1,14 @@
 #include "heliflex/dds/service_base.hpp"
 
+#include <sched.h>
 #include <spdlog/sinks/stdout_sinks.h>
 #include <spdlog/spdlog.h>
+#include <sys/mman.h>
 
+#include <cerrno>
 #include <csignal>
 #include <cstdlib>
+#include <cstring>
 #include <limits>
 
 namespace heliflex::dds {
@@ -62,6 +66,28 @@ void CommonCli::add(CLI::App& app) {
       ->capture_default_str();
 }
 
+void apply_realtime(int priority) {
+  // Before the participant exists, so that Fast DDS's threads (the step runs in its receiving
+  // thread's listener) inherit the policy.
+  if (mlockall(MCL_CURRENT | MCL_FUTURE) != 0)
+    spdlog::warn("--realtime: mlockall refused ({}); going on without", std::strerror(errno));
+  sched_param sp{};
+  sp.sched_priority = priority;
+  if (sched_setscheduler(0, SCHED_FIFO, &sp) != 0)
+    spdlog::warn("--realtime: SCHED_FIFO {} refused ({}); going on at normal priority", priority,
+                 std::strerror(errno));
+  else
+    spdlog::info("--realtime: SCHED_FIFO priority {}, memory locked", priority);
+}
+
+void add_realtime_option(CLI::App& app, int& priority) {
+  app.add_option("--realtime", priority,
+                 "SCHED_FIFO at this priority and mlockall for the whole process (root or "
+                 "CAP_SYS_NICE; refused: a warning, the run goes on); 0 = off")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 98));
+}
+
 StatusPublisher::StatusPublisher(Node& node, const std::string& service)
     : writer_(node, topic::kServiceStatus, QosClass::kState), instance_(make_instance_id()) {
   status_.service(service);
@@ -92,6 +118,8 @@ StatusPublisher::~StatusPublisher() {
 
 void StatusPublisher::publish_locked() {
   status_.heartbeat(status_.heartbeat() + 1);
+  status_.step_compute_us(compute_steps_ > 0 ? compute_us_ / static_cast<double>(compute_steps_)
+                                             : 0.0);
   writer_.write(status_);
 }
 
@@ -118,6 +146,24 @@ void StatusPublisher::set_rejected(unsigned long long n) {
   status_.rejected_samples(n);
 }
 
+void StatusPublisher::set_repaired(unsigned long long n) {
+  std::lock_guard<std::mutex> lk(mu_);
+  status_.repaired_inputs(n);
+}
+
+void StatusPublisher::set_step(long long step, double t, double compute_us) {
+  std::lock_guard<std::mutex> lk(mu_);
+  status_.step(step);
+  status_.t(t);
+  compute_us_ += compute_us;
+  ++compute_steps_;
+}
+
+void StatusPublisher::set_lag(double lag_ms) {
+  std::lock_guard<std::mutex> lk(mu_);
+  status_.lag_ms(lag_ms);
+}
+
 PeerTracker::PeerTracker(Node& node) : reader_(node, topic::kServiceStatus, QosClass::kState) {}
 
 bool PeerTracker::poll() {
@@ -139,6 +185,9 @@ bool PeerTracker::poll() {
       p.step = sample_.step();
       p.message = sample_.message();
       p.rejected_samples = sample_.rejected_samples();
+      p.repaired_inputs = sample_.repaired_inputs();
+      p.step_compute_us = sample_.step_compute_us();
+      p.lag_ms = sample_.lag_ms();
       p.last_seen = SteadyClock::now();
     }
   }

@@ -16,6 +16,7 @@ LatencyStats latency_stats(std::vector<double> samples_us);
 struct ServiceEntry {
   std::string name, instance, state, message;
   unsigned long long rejected_samples = 0;  // input samples refused (foreign run, bad step, NaN)
+  unsigned long long repaired_inputs = 0;   // step inputs lost and recovered by re-request
 };
 
 struct RunReport {
@@ -32,6 +33,8 @@ struct RunReport {
   std::vector<double> step_latency_us;  // one per completed step
   long long late_steps = 0;             // paced modes: steps done after their wall-clock slot
   double max_lateness_ms = 0;
+  // Paced modes, one per completed step: completion minus the end of its slot (ms, < 0 early).
+  std::vector<double> lateness_ms;
   nlohmann::json extra = nlohmann::json::object();  // trim, derivatives ... (later issues)
 };
 

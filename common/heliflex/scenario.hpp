@@ -14,6 +14,9 @@ enum class PacingMode { kAsFastAsPossible, kRealTime, kFactor };
 struct Pacing {
   PacingMode mode = PacingMode::kAsFastAsPossible;
   double real_time_factor = 1.0;  // simulated seconds per wall second (kFactor; 1 for kRealTime)
+  // A paced run that falls behind catches up (steps whose slot has passed are released at
+  // once); more than this far behind (s of wall time) it ends with an error. 0 = no limit.
+  double max_lag_s = 0;
 };
 
 // Every wait on another process has one of these deadlines (seconds of wall time).
@@ -34,7 +37,7 @@ struct Scenario {
   double dt_s = 0.002;    // s
   double duration_s = 1;  // s
   long long n_steps = 0;  // round(duration / dt)
-  int window_steps = 16;  // time-advance grant window in as-fast-as-possible mode
+  int window_steps = 16;  // time-advance grant window (steps granted ahead of the last completed)
   Pacing pacing;
   Deadlines deadlines;
   std::string trim_type = "none";  // bo105: "free_flight", "wind_tunnel" (in process) or "none"

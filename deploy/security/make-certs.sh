@@ -176,13 +176,15 @@ identity supervisor
 permissions supervisor "RunConfig ServiceStatus StepGrant TrimPoint TrimResult RunSummary" \
   "ServiceStatus AirframeState TrimEvaluation"
 identity rotor
-permissions rotor "ServiceStatus RotorLoads RotorState BladeLoads TrimEvaluation" \
-  "RunConfig ServiceStatus StepGrant ControlInputs AirframeState TrimPoint TrimResult"
+# StepInputRequest and repair/*: a lost step input asked for again (README "Topics and QoS").
+permissions rotor "ServiceStatus RotorLoads RotorState BladeLoads TrimEvaluation StepInputRequest repair/RotorLoads" \
+  "RunConfig ServiceStatus StepGrant ControlInputs AirframeState TrimPoint TrimResult StepInputRequest repair/ControlInputs repair/AirframeState"
 identity airframe
-permissions airframe "ServiceStatus AirframeState TrimEvaluation" \
-  "RunConfig ServiceStatus StepGrant ControlInputs RotorLoads TrimPoint TrimEvaluation TrimResult"
+permissions airframe "ServiceStatus AirframeState TrimEvaluation StepInputRequest repair/AirframeState" \
+  "RunConfig ServiceStatus StepGrant ControlInputs RotorLoads TrimPoint TrimEvaluation TrimResult StepInputRequest repair/ControlInputs repair/RotorLoads"
 identity controls
-permissions controls "ServiceStatus ControlInputs" "RunConfig ServiceStatus StepGrant TrimResult"
+permissions controls "ServiceStatus ControlInputs repair/ControlInputs" \
+  "RunConfig ServiceStatus StepGrant TrimResult StepInputRequest"
 # Monitors read everything and write only their own ServiceStatus (so that a supervisor started
 # with --require-monitor can see them).
 for i in $(seq 1 "$monitors"); do

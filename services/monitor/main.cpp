@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <optional>
+#include <string_view>
 #include <thread>
 
 #include "heliflex/dds/convert.hpp"
@@ -90,12 +91,25 @@ class Monitor {
       print_status_line(false);
       rec_->maybe_flush();
       if (summary_) {
-        // Drain what is still in flight, then finish.
-        const auto until = SteadyClock::now() + std::chrono::milliseconds(300);
+        // Drain what is still in flight, then finish: after a good run until every stepped
+        // topic holds the run's last step (a sample still being repaired can arrive after
+        // the summary), at most 2 s; after a failed run 300 ms.
+        const bool ok = summary_->status() == "ok";
+        const auto until = SteadyClock::now() + std::chrono::milliseconds(ok ? 2000 : 300);
+        const long long last = summary_->steps() - 1;
         while (SteadyClock::now() < until) {
-          ws_.wait(active, eprosima::fastrtps::Duration_t(0, 20'000'000));
           drain_all();
+          if (ok && last_airframe_ >= last + 1 && last_step_ >= last && last_loads_ >= last &&
+              last_rotor_state_ >= last && (last_blade_ < 0 || last_blade_ >= last))
+            break;
+          ws_.wait(active, eprosima::fastrtps::Duration_t(0, 20'000'000));
         }
+        if (ok && (last_airframe_ < last + 1 || last_step_ < last || last_loads_ < last ||
+                   last_rotor_state_ < last))
+          spdlog::warn(
+              "recording incomplete after the run: last steps controls {}, airframe "
+              "{}, rotor loads {}, rotor state {} of {}",
+              last_step_, last_airframe_, last_loads_, last_rotor_state_, last);
         write_summary();
         print_status_line(true);
         rec_->flush();
@@ -165,7 +179,7 @@ class Monitor {
 
   // Records a sample only if it belongs to the run, its step is in the run and its values are
   // finite; anything else is counted (ServiceStatus.rejected_samples) and dropped.
-  bool keep(const std::string& run_id, long long step, bool finite) {
+  bool keep(std::string_view run_id, long long step, bool finite) {
     if (run_id == run_id_ && step >= 0 && step <= n_steps_ && finite) return true;
     ++rejected_;
     status_.set_rejected(rejected_);
@@ -178,7 +192,7 @@ class Monitor {
     ControlSample c;
     while (controls_r_.take(controls_msg_)) {
       from_idl(controls_msg_, c);
-      if (keep(controls_msg_.run_id(), c.step, all_finite(c))) {
+      if (keep(controls_msg_.run_id().c_str(), c.step, all_finite(c))) {
         rec_->controls(c);
         last_step_ = std::max<long long>(last_step_, c.step);
       }
@@ -186,23 +200,34 @@ class Monitor {
     AirframeSample a;
     while (airframe_r_.take(airframe_msg_)) {
       from_idl(airframe_msg_, a);
-      if (keep(airframe_msg_.run_id(), a.step, all_finite(a))) rec_->airframe(a);
+      if (keep(airframe_msg_.run_id().c_str(), a.step, all_finite(a))) {
+        rec_->airframe(a);
+        last_airframe_ = std::max<long long>(last_airframe_, a.step);
+      }
     }
     RotorLoadsSample l;
     while (loads_r_.take(loads_msg_)) {
       from_idl(loads_msg_, l);
-      if (keep(loads_msg_.run_id(), l.step, all_finite(l))) rec_->rotor_loads(l);
+      if (keep(loads_msg_.run_id().c_str(), l.step, all_finite(l))) {
+        rec_->rotor_loads(l);
+        last_loads_ = std::max<long long>(last_loads_, l.step);
+      }
     }
     RotorStateSample rs;
     while (rotor_state_r_.take(rotor_state_msg_)) {
       from_idl(rotor_state_msg_, rs);
-      if (keep(rotor_state_msg_.run_id(), rs.step, true)) rec_->rotor_state(rs);
+      if (keep(rotor_state_msg_.run_id(), rs.step, true)) {
+        rec_->rotor_state(rs);
+        last_rotor_state_ = std::max<long long>(last_rotor_state_, rs.step);
+      }
     }
     while (blade_r_.take(blade_msg_)) {
       from_idl(blade_msg_, blades_);
       // A sample whose moment sequences do not match Nb x S converts to no blades: rejected.
-      if (keep(blade_msg_.run_id(), blade_msg_.step(), !blades_.empty()))
+      if (keep(blade_msg_.run_id(), blade_msg_.step(), !blades_.empty())) {
         for (const auto& b : blades_) rec_->blade_loads(b);
+        last_blade_ = std::max<long long>(last_blade_, blade_msg_.step());
+      }
     }
     drain_trim();
     heliflex::RunSummary s;
@@ -284,7 +309,11 @@ class Monitor {
     std::string services;
     for (const auto& [name, p] : peers_.peers())
       services += fmt::format(" {}={}", name, state_name(p.state));
-    spdlog::info("run {} step {}/{}{}", run_id_, last_step_ + 1, n_steps_, services);
+    // Paced runs: the supervisor's lateness of the last step, shown as the real-time margin.
+    std::string margin;
+    if (const PeerInfo* sup = peers_.find("supervisor"); sup && sup->lag_ms != 0)
+      margin = fmt::format(" real-time margin {:+.2f} ms", -sup->lag_ms);
+    spdlog::info("run {} step {}/{}{}{}", run_id_, last_step_ + 1, n_steps_, margin, services);
   }
 
   void write_summary() {
@@ -320,7 +349,8 @@ class Monitor {
   bool warned_unmatched_ = false;  // the not-matched warning is given once
   SteadyClock::time_point config_time_{};
   double liveliness_s_ = 1.0;
-  long long n_steps_ = 0, last_step_ = -1;
+  long long n_steps_ = 0, last_step_ = -1;  // last_step_: controls
+  long long last_airframe_ = -1, last_loads_ = -1, last_rotor_state_ = -1, last_blade_ = -1;
   unsigned long long rejected_ = 0;
   std::map<std::string, std::pair<heliflex::ServiceState, long long>> last_recorded_;
   SteadyClock::time_point last_line_{};

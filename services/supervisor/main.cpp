@@ -2,6 +2,8 @@
 // lockstep (DESIGN.md section 3), detects faults, and writes the run report.
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
+#include <cctype>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -52,7 +54,7 @@ class Supervisor {
         config_w_(node_, topic::kRunConfig, QosClass::kState),
         grant_w_(node_, topic::kStepGrant, QosClass::kGrant),
         summary_w_(node_, topic::kRunSummary, QosClass::kState),
-        airframe_r_(node_, topic::kAirframeState, QosClass::kData),
+        airframe_r_(node_, topic::kAirframeState, QosClass::kData, /*best_effort=*/true),
         trim_point_w_(node_, topic::kTrimPoint, QosClass::kTrim),
         trim_eval_r_(node_, topic::kTrimEvaluation, QosClass::kTrim),
         trim_result_w_(node_, topic::kTrimResult, QosClass::kState) {
@@ -298,11 +300,15 @@ class Supervisor {
   }
 
   // Step k is complete when airframe state k+1 arrives: it needs rotor loads(k), which need
-  // controls(k). Reading only this topic keeps the supervisor off the other two.
+  // controls(k). Reading only this topic keeps the supervisor off the other two. The reader is
+  // best effort (the step's path): a state lost on the way is made up by the airframe's status
+  // heartbeat, which carries its last completed step.
   void drain() {
     while (airframe_r_.take(airframe_msg_))
       if (airframe_msg_.run_id() == run_id_)
         af_last_ = std::max(af_last_, airframe_msg_.step() - 1);
+    if (const PeerInfo* a = peers_.find("airframe"); a && a->run_id == run_id_)
+      af_last_ = std::max<std::int64_t>(af_last_, a->step);
   }
 
   // The first service in the step order whose reported step is behind k (the heartbeat carries
@@ -315,45 +321,62 @@ class Supervisor {
     return "airframe";
   }
 
+  // The service that spends most model time per step (its heartbeat's step_compute_us), with
+  // the figures of all three: who makes a paced run fall behind.
+  std::pair<std::string, std::string> slowest() const {
+    std::string who = "rotor", all;
+    double most = -1;
+    for (const char* name : {"controls", "rotor", "airframe"}) {
+      const PeerInfo* p = peers_.find(name);
+      const double us = p ? p->step_compute_us : 0.0;
+      all += fmt::format("{}{} {:.0f} us", all.empty() ? "" : ", ", name, us);
+      if (us > most) {
+        most = us;
+        who = name;
+      }
+    }
+    return {who, "model time per step: " + all};
+  }
+
+  // As fast as possible: steps are granted up to `window` ahead of the last completed one, in
+  // chunks. Paced (real_time, factor): the grant runs the window ahead as well, and the
+  // controls service releases each step at its wall-clock slot (slot k = [k, k + 1) dt /
+  // factor from its first grant), so that no step waits for the supervisor. A step is late
+  // when it completes after its slot's end; behind, the run catches up.
   std::optional<RunError> step() {
     const std::int64_t n = s_.n_steps;
     const double factor = s_.pacing.real_time_factor;
     const bool paced = s_.pacing.mode != PacingMode::kAsFastAsPossible;
-    const int window = paced ? 1 : s_.window_steps;
+    const double slot_s = s_.dt_s / factor;
+    const int window = s_.window_steps;
     std::vector<SteadyClock::time_point> release(static_cast<std::size_t>(n));
     report_.step_latency_us.reserve(static_cast<std::size_t>(n));
+    if (paced) report_.lateness_ms.reserve(static_cast<std::size_t>(n));
     status_.set_state(heliflex::SERVICE_RUNNING);
     start_ = SteadyClock::now();
     auto last_progress = start_;
     auto last_done_time = start_;
     std::int64_t granted = -1;
     while (completed_ < n - 1) {
-      // Grant ahead: as far as the window allows, and in paced modes no step before its slot.
-      std::int64_t target = std::min<std::int64_t>(n - 1, completed_ + window);
-      if (paced) {
-        const double elapsed = seconds_since(start_);
-        target = std::min<std::int64_t>(
-            target, static_cast<std::int64_t>(std::floor(elapsed * factor / s_.dt_s + 1e-9)));
-      }
+      const std::int64_t target = std::min<std::int64_t>(n - 1, completed_ + window);
       // Grants go out in chunks of half a window: the controls service then publishes a burst
       // that its readers take in one wake-up, instead of one wake-up per step.
       const bool chunk_due =
-          paced || target >= n - 1 || target - granted >= std::max(1, window / 2);
+          target >= n - 1 || target - granted >= std::max(1, window / 2) || granted < 0;
       if (target > granted && chunk_due) {
         const auto now = SteadyClock::now();
         for (std::int64_t k = granted + 1; k <= target; ++k)
-          release[static_cast<std::size_t>(k)] = now;
+          release[static_cast<std::size_t>(k)] =
+              paced ? std::max(now, start_ + std::chrono::duration_cast<SteadyClock::duration>(
+                                                 std::chrono::duration<double>(
+                                                     static_cast<double>(k) * slot_s)))
+                    : now;
         granted = target;
         grant(granted, heliflex::CMD_RUN);
       } else if (seconds_since(last_grant_sent_) > 0.2) {
         grant(granted, heliflex::CMD_RUN);  // periodic resend: late joiners, lost samples
       }
-      int wait_ms = 50;
-      if (paced) {
-        const double next_slot = static_cast<double>(granted + 1) * s_.dt_s / factor;
-        wait_ms = std::clamp(static_cast<int>((next_slot - seconds_since(start_)) * 1000.0), 0, 50);
-      }
-      if (wait_ms > 0) wait_once(wait_ms);
+      wait_once(50);
       drain();
       peers_.poll();
       const std::int64_t done = af_last_;
@@ -365,16 +388,17 @@ class Supervisor {
               std::chrono::duration<double, std::micro>(now - from).count());
           last_done_time = now;
           if (paced) {
-            const double slot_end = static_cast<double>(k + 1) * s_.dt_s / factor;
-            const double late = seconds_since(start_) - slot_end;
-            if (late > 0) {
+            const double late_s = seconds_since(start_) - static_cast<double>(k + 1) * slot_s;
+            report_.lateness_ms.push_back(late_s * 1e3);
+            if (late_s > 0) {
               ++report_.late_steps;
-              report_.max_lateness_ms = std::max(report_.max_lateness_ms, late * 1e3);
+              report_.max_lateness_ms = std::max(report_.max_lateness_ms, late_s * 1e3);
             }
           }
         }
         completed_ = done;
         status_.set_step(completed_, static_cast<double>(completed_) * s_.dt_s);
+        if (paced) status_.set_lag(report_.lateness_ms.back());
         last_progress = now;
       }
       if (g_stop_requested) {
@@ -388,6 +412,18 @@ class Supervisor {
                             " s: waiting for " + who + " output of step " +
                             std::to_string(completed_ + 1),
                         exit_code::kPeerFault};
+      }
+      if (paced && s_.pacing.max_lag_s > 0) {
+        // How far the next step is behind the end of its slot (it may not be done yet).
+        const double lag_s = seconds_since(start_) - static_cast<double>(completed_ + 2) * slot_s;
+        if (lag_s > s_.pacing.max_lag_s) {
+          const auto [who, figures] = slowest();
+          return RunError{who, completed_ + 1,
+                          fmt::format("fell {:.3f} s behind real time (run.max_lag_s {} s) at "
+                                      "step {}; slowest {}, {}",
+                                      lag_s, s_.pacing.max_lag_s, completed_ + 1, who, figures),
+                          exit_code::kPeerFault};
+        }
       }
     }
     report_.wall_s = seconds_since(start_);
@@ -431,8 +467,8 @@ class Supervisor {
       if (all_final && !err) break;
     }
     for (const auto& [name, p] : peers_.peers()) {
-      report_.services.push_back(
-          {name, p.instance, state_name(p.state), p.message, p.rejected_samples});
+      report_.services.push_back({name, p.instance, state_name(p.state), p.message,
+                                  p.rejected_samples, p.repaired_inputs});
     }
     if (peers_.stale_samples() > 0)
       spdlog::warn("ignored {} status samples of processes serving other runs",
@@ -450,6 +486,7 @@ class Supervisor {
     summary_w_.write(sum);
     summary_w_.wait_acked(1.0);  // a stopped monitor cannot hold us longer than this
     const auto lat = latency_stats(report_.step_latency_us);
+    if (configured_) spdlog::info("{} (last heartbeats)", slowest().second);
     spdlog::info(
         "run {} {}: {} steps, {:.3f} s simulated in {:.3f} s wall (CTR {:.4f}), step "
         "latency median {:.1f} us p99 {:.1f} us",
@@ -495,6 +532,8 @@ int main(int argc, char** argv) {
   app.add_option("--run-id", run_id, "run id (default: UTC time, pid and a random number)");
   app.add_option("--scenario", scenario_file, "scenario YAML file")->required();
   app.add_option("--out", out_dir, "run folder (default out/<run-id>)");
+  int realtime_priority = 0;
+  add_realtime_option(app, realtime_priority);
   app.add_flag("--require-monitor", require_monitor,
                "wait for a heliflex-monitor before starting (its recording is then complete)");
   try {
@@ -505,9 +544,20 @@ int main(int argc, char** argv) {
   }
   setup_logging("supervisor", cli.log_level);
   install_signal_handlers();
+  if (realtime_priority > 0) apply_realtime(realtime_priority);
   Scenario s;
   try {
     validate(cli.dds);
+    // The step inputs carry run_id as string<64> (idl/heliflex.idl).
+    const bool id_ok = !run_id.empty() && run_id.size() <= 64 &&
+                       std::all_of(run_id.begin(), run_id.end(), [](char c) {
+                         return std::isalnum(static_cast<unsigned char>(c)) || c == '-' ||
+                                c == '_' || c == '.' || c == ':';
+                       });
+    if (app.count("--run-id") > 0 && !id_ok)
+      throw ConfigError(
+          "(command line)", "--run-id",
+          "'" + run_id + "' is not allowed: 1 to 64 characters of A-Z a-z 0-9 - _ . :");
     s = load_scenario_file(scenario_file);
   } catch (const ConfigError& e) {
     spdlog::error("{}", e.what());

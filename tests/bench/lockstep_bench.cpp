@@ -2,6 +2,9 @@
 // (real processes on this host), printed as a table: steps/s, per-step latency median and p99,
 // the overhead ratio distributed/in-process and the per-step overhead. Also the slow-down by a
 // stopped (SIGSTOP) monitor. Usage: lockstep_bench [--steps N] [--domain D] [--repeats R]
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -93,6 +96,41 @@ Row distributed(const std::string& bin, const std::filesystem::path& dir, const 
   return r;
 }
 
+// The machine's floor for a lockstep hop pair: a one-byte ping-pong through two pipes between
+// two processes (the parent times it). Median and p99 of `n` round trips after 2000 warm-up.
+Row pipe_floor(int n) {
+  int a[2], b[2];
+  if (pipe(a) != 0 || pipe(b) != 0) return {};
+  const pid_t child = fork();
+  if (child == 0) {
+    close(a[1]);  // else the child's own write end keeps its read from seeing the end
+    close(b[0]);
+    char c;
+    while (read(a[0], &c, 1) == 1)
+      if (write(b[1], &c, 1) != 1) break;
+    _exit(0);
+  }
+  close(a[0]);
+  close(b[1]);
+  std::vector<double> rtt;
+  rtt.reserve(static_cast<std::size_t>(n));
+  const auto t0 = std::chrono::steady_clock::now();
+  for (int i = 0; i < n + 2000; ++i) {
+    char c = 'x';
+    const auto s = std::chrono::steady_clock::now();
+    if (write(a[1], &c, 1) != 1 || read(b[0], &c, 1) != 1) break;
+    if (i >= 2000)
+      rtt.push_back(
+          std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - s).count());
+  }
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  close(a[1]);
+  close(b[0]);
+  waitpid(child, nullptr, 0);
+  const auto st = latency_stats(rtt);
+  return Row{"pipe ping-pong (floor)", wall, double(rtt.size()), st.median_us, st.p99_us};
+}
+
 Row best_of(int repeats, const std::function<Row()>& f) {
   Row best;
   for (int i = 0; i < repeats; ++i) {
@@ -126,9 +164,13 @@ int main(int argc, char** argv) {
     return Row{"in-process", h.wall_s, double(h.steps), st.median_us, st.p99_us};
   });
   const std::string bin = HELIFLEX_BIN_DIR;
+  // The floor is measured between the distributed runs as well, in the same session: the
+  // median of the three floors is the one compared with.
+  std::vector<Row> floors{pipe_floor(20000)};
   const Row dist = best_of(repeats, [&] {
     return distributed(bin, dir / "d", sc, domain, false, false, "distributed (shm)");
   });
+  floors.push_back(pipe_floor(20000));
   const Row dist_pin = best_of(repeats, [&] {
     return distributed(bin, dir / "p", sc, domain, false, false, "distributed (shm, pinned)", true);
   });
@@ -138,20 +180,28 @@ int main(int argc, char** argv) {
   const Row dist_stopped = best_of(repeats, [&] {
     return distributed(bin, dir / "s", sc, domain, true, true, "distributed + stopped monitor");
   });
+  floors.push_back(pipe_floor(20000));
+  std::sort(floors.begin(), floors.end(),
+            [](const Row& x, const Row& y) { return x.median_us < y.median_us; });
+  const Row floor = floors[1];
 
   std::printf("lockstep benchmark: two-mass verification system, %ld steps of 1 ms, best of %d\n",
               steps, repeats);
   std::printf(
       "| run | steps/s | step median (us) | step p99 (us) | wall (s) | ratio to in-process |\n");
   std::printf("|---|---|---|---|---|---|\n");
-  for (const Row& r : {inproc, dist, dist_pin, dist_mon, dist_stopped}) {
+  for (const Row& r : {floor, inproc, dist, dist_pin, dist_mon, dist_stopped}) {
     std::printf("| %s | %.0f | %.2f | %.2f | %.4f | %.1f |\n", r.name.c_str(),
                 r.wall_s > 0 ? r.steps / r.wall_s : 0.0, r.median_us, r.p99_us, r.wall_s,
                 inproc.wall_s > 0 ? r.wall_s / inproc.wall_s : 0.0);
   }
   std::printf(
-      "lockstep overhead per step (median, distributed - in-process): %.1f us, pinned "
-      "%.1f us (target <= 100)\n",
+      "pipe round trip median %.1f us (floors %.1f / %.1f / %.1f); two-mass step median / pipe "
+      "round trip: %.2f, pinned %.2f (target <= 2)\n",
+      floor.median_us, floors[0].median_us, floors[1].median_us, floors[2].median_us,
+      dist.median_us / floor.median_us, dist_pin.median_us / floor.median_us);
+  std::printf(
+      "lockstep overhead per step (median, distributed - in-process): %.1f us, pinned %.1f us\n",
       dist.median_us - inproc.median_us, dist_pin.median_us - inproc.median_us);
   if (dist_mon.wall_s > 0)
     std::printf("stopped monitor vs running monitor: wall %+.1f %% (target <= +5 %%)\n",

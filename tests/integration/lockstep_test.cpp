@@ -1,6 +1,8 @@
 // Integration tests of the distributed lockstep with real processes (issue: foundation).
 // Each test has its own DDS domain id (see ctest labels in tests/CMakeLists.txt).
 #include <chrono>
+#include <set>
+#include <sstream>
 #include <thread>
 
 #include "run_fixture.hpp"
@@ -33,6 +35,142 @@ TEST_F(Lockstep, DeterministicAndEqualToInProcess) {
     EXPECT_EQ(a, b) << f << " differs between two distributed runs";
     EXPECT_EQ(a, c) << f << " differs between distributed and in-process runs";
   }
+}
+
+// The step inputs travel over best-effort readers: samples lost on the way (dropped on arrival
+// by the test hook, as a full shared-memory queue would) are asked for again and recovered,
+// and the run stays byte-identical to heliflex-sim. Drops: a later step arrives first
+// (controls, sent ahead in bursts), and the lockstep's own cycle (the rotor's airframe state,
+// the airframe's rotor loads: nothing later can come until it is recovered).
+TEST_F(Lockstep, LostStepInputsAreRecovered) {
+  init(161);
+  const auto sc = write_scenario("s.yaml", two_mass_scenario(1.0));
+  FullRun r = start_all(
+      sc, dir_ / "run", true,
+      {{"rotor",
+        {"--fault-drop-input", "AirframeState@0", "--fault-drop-input", "AirframeState@250",
+         "--fault-drop-input", "ControlInputs@400"}},
+       {"airframe",
+        {"--fault-drop-input", "RotorLoads@500", "--fault-drop-input", "ControlInputs@999"}}});
+  expect_all_exit(r, 0);
+  const auto rep = report(dir_ / "run");
+  EXPECT_EQ(rep["status"], "ok");
+  EXPECT_EQ(rep["timing"]["steps"], 1000);
+  unsigned long long repaired = 0;
+  for (const auto& s : rep["services"]) {
+    // At least the dropped ones; on a loaded machine a sample merely late by kRepairAfter (20
+    // ms) is asked for as well, and whichever copy comes first is used.
+    if (s["name"] == "rotor") {
+      EXPECT_GE(s["repaired_inputs"], 3u) << rep.dump();
+    }
+    if (s["name"] == "airframe") {
+      EXPECT_GE(s["repaired_inputs"], 2u) << rep.dump();
+    }
+    repaired += s["repaired_inputs"].get<unsigned long long>();
+    EXPECT_EQ(s["rejected_samples"], 0u) << s["name"];
+  }
+  EXPECT_GE(repaired, 5u);
+  EXPECT_NE(log("rotor").find("fault hook: heliflex/AirframeState step 250 dropped"),
+            std::string::npos);
+  run_sim(sc, "sim");
+  for (const char* f : kRecordedTopics)
+    EXPECT_EQ(read_file(dir_ / "run" / f), read_file(dir_ / "sim" / f)) << f;
+}
+
+// A best-effort monitor (a QoS any outside reader may choose) cannot hurt the writers: in Fast
+// DDS 2.9.1 a reliable writer with disable_positive_acks aborted when one matched (the rotor,
+// at step 1), so the data writers keep positive acknowledgements. The run ends ok; what the
+// monitor recorded (it may miss samples: best effort) is, row for row, heliflex-sim's.
+TEST_F(Lockstep, BestEffortMonitorCannotHurtTheRun) {
+  init(166);
+  const auto sc = write_scenario("s.yaml", two_mass_scenario(1.0));
+  FullRun r = start_all(sc, dir_ / "run", true, {{"monitor", {"--best-effort"}}});
+  expect_all_exit(r, 0);
+  EXPECT_EQ(report(dir_ / "run")["status"], "ok");
+  run_sim(sc, "sim");
+  for (const char* f : kRecordedTopics) {
+    std::istringstream rec(read_file(dir_ / "run" / f));
+    std::set<std::string> sim_rows;
+    {
+      std::istringstream sim(read_file(dir_ / "sim" / f));
+      for (std::string line; std::getline(sim, line);) sim_rows.insert(line);
+    }
+    std::size_t rows = 0;
+    for (std::string line; std::getline(rec, line); ++rows)
+      EXPECT_TRUE(sim_rows.count(line)) << f << ": recorded row not in heliflex-sim's: " << line;
+    EXPECT_GT(rows, 100u) << f;
+  }
+}
+
+// A malformed fault hook, or one for a topic the service does not read, is refused at start.
+TEST_F(Lockstep, BadFaultHookIsRefused) {
+  init(162);
+  for (const auto& [service, spec] : {std::pair{"rotor", "RotorLoads@5"},
+                                      {"airframe", "AirframeState@1"},
+                                      {"controls", "ControlInputs@1"},
+                                      {"rotor", "AirframeState@-1"},
+                                      {"rotor", "AirframeState@x"}}) {
+    auto p = start(service, {"--fault-drop-input", spec}, std::string(service) + "-bad");
+    ASSERT_TRUE(p->wait_for(kProcessDeadline));
+    EXPECT_EQ(*p->exit_code(), 2) << service << " " << spec;
+    EXPECT_NE(log(std::string(service) + "-bad").find("--fault-drop-input"), std::string::npos);
+  }
+}
+
+// A real-time run reports how late its steps were (p50, p99, max of completion minus the end
+// of the step's wall-clock slot), and keeps the recordings of an unpaced run.
+TEST_F(Lockstep, RealTimeRunReportsLateness) {
+  init(163);
+  const auto sc =
+      write_scenario("rt.yaml",
+                     "system: verification_two_mass\nrun: {dt_s: 0.002, duration_s: 1.0, pacing: "
+                     "real_time, max_lag_s: 5}\nverification: {mass1_kg: 1, mass2_kg: 2, "
+                     "stiffness_n_m: 400, x2_m: 0.05}\ncontrols: {inputs: [{control: aux0, shape: "
+                     "step, start_s: 0, amplitude: 10}]}\n");
+  FullRun r = start_all(sc, dir_ / "run");
+  expect_all_exit(r, 0);
+  const auto rep = report(dir_ / "run");
+  ASSERT_EQ(rep["status"], "ok") << rep.dump();
+  const auto& t = rep["timing"];
+  EXPECT_EQ(t["steps"], 500);
+  // Paced: the wall time is at least the simulated time (no step before its slot).
+  EXPECT_GE(t["wall_s"].get<double>(), 1.0 - 0.002);
+  ASSERT_TRUE(t.contains("lateness_ms")) << t.dump();
+  const auto& l = t["lateness_ms"];
+  EXPECT_LE(l["p50"].get<double>(), l["p99"].get<double>());
+  EXPECT_LE(l["p99"].get<double>(), l["max"].get<double>());
+  // A step completes after its slot starts: lateness > -slot length.
+  EXPECT_GT(l["p50"].get<double>(), -2.0);
+  EXPECT_EQ(t["late_steps"].get<long long>() > 0, l["max"].get<double>() > 0);
+  run_sim(sc, "sim");
+  for (const char* f : kRecordedTopics)
+    EXPECT_EQ(read_file(dir_ / "run" / f), read_file(dir_ / "sim" / f)) << f;
+}
+
+// A paced run that cannot keep up ends once it is further behind than run.max_lag_s, naming the
+// slowest service. The scenario asks for 50 times real time of a 1 ms step: 20 us per step.
+TEST_F(Lockstep, RunFallingBehindEndsAtMaxLag) {
+  init(164);
+  const auto sc =
+      write_scenario("lag.yaml",
+                     "system: verification_two_mass\nrun: {dt_s: 0.001, duration_s: 20, pacing: "
+                     "factor, real_time_factor: 1000, max_lag_s: 0.05}\nverification: {mass1_kg: "
+                     "1, mass2_kg: 2, stiffness_n_m: 400, x2_m: 0.05}\n");
+  FullRun r = start_all(sc, dir_ / "run");
+  ASSERT_TRUE(r.supervisor->wait_for(kProcessDeadline));
+  EXPECT_EQ(*r.supervisor->exit_code(), 3);
+  const auto rep = report(dir_ / "run");
+  EXPECT_EQ(rep["status"], "error");
+  const std::string reason = rep["error"]["reason"];
+  EXPECT_NE(reason.find("behind real time (run.max_lag_s 0.05 s)"), std::string::npos) << reason;
+  EXPECT_NE(reason.find("model time per step: controls"), std::string::npos) << reason;
+  const std::string who = rep["error"]["service"];
+  EXPECT_TRUE(who == "rotor" || who == "airframe" || who == "controls") << who;
+  for (Process* p : {r.rotor.get(), r.airframe.get(), r.controls.get()}) {
+    ASSERT_TRUE(p->wait_for(kProcessDeadline));
+    EXPECT_EQ(*p->exit_code(), 4);
+  }
+  ASSERT_TRUE(r.monitor->wait_for(kProcessDeadline));
 }
 
 // The Bo 105 (elastic rotor with blade-element aerodynamics and uniform inflow, rigid-body

@@ -96,21 +96,34 @@ class RunFixture : public ::testing::Test {
     while (count_lines(file) < rows && std::chrono::steady_clock::now() - t0 < 20s)
       std::this_thread::sleep_for(50ms);
   }
+  // extra: more arguments for some services, e.g. {{"rotor", {"--fault-drop-input", ...}}}.
   FullRun start_all(const std::filesystem::path& scenario, const std::filesystem::path& out,
-                    bool with_monitor = true) {
+                    bool with_monitor = true,
+                    const std::map<std::string, std::vector<std::string>>& extra = {}) {
     FullRun r;
     // With security the processes start 0.75 s apart: Fast DDS 2.9.1 sometimes never finishes
     // the handshake of two participants that come up at the same moment (README "Security").
     const auto space = [this] {
       if (!security_dir_.empty()) std::this_thread::sleep_for(std::chrono::milliseconds(750));
     };
-    r.rotor = start("rotor", {"--wait-config-s", "20"});
+    const auto args = [&extra](const char* service) {
+      std::vector<std::string> a{"--wait-config-s", "20"};
+      if (const auto it = extra.find(service); it != extra.end())
+        a.insert(a.end(), it->second.begin(), it->second.end());
+      return a;
+    };
+    r.rotor = start("rotor", args("rotor"));
     space();
-    r.airframe = start("airframe", {"--wait-config-s", "20"});
+    r.airframe = start("airframe", args("airframe"));
     space();
-    r.controls = start("controls", {"--wait-config-s", "20"});
+    r.controls = start("controls", args("controls"));
     space();
-    if (with_monitor) r.monitor = start("monitor", {"--out", out.string(), "--wait-s", "20"});
+    if (with_monitor) {
+      std::vector<std::string> m{"--out", out.string(), "--wait-s", "20"};
+      if (const auto it = extra.find("monitor"); it != extra.end())
+        m.insert(m.end(), it->second.begin(), it->second.end());
+      r.monitor = start("monitor", m);
+    }
     space();
     r.supervisor = start_supervisor(scenario, out, with_monitor);
     return r;

@@ -38,14 +38,20 @@ inline constexpr const char* kTrimPoint = "heliflex/TrimPoint";
 inline constexpr const char* kTrimEvaluation = "heliflex/TrimEvaluation";
 inline constexpr const char* kTrimResult = "heliflex/TrimResult";
 inline constexpr const char* kRunSummary = "heliflex/RunSummary";
+inline constexpr const char* kStepInputRequest = "heliflex/StepInputRequest";
+// Repair twins of the step inputs: same type, reliable, written only on request.
+inline constexpr const char* kRepairControlInputs = "heliflex/repair/ControlInputs";
+inline constexpr const char* kRepairAirframeState = "heliflex/repair/AirframeState";
+inline constexpr const char* kRepairRotorLoads = "heliflex/repair/RotorLoads";
 }  // namespace topic
 
 // QoS classes of the contract.
 enum class QosClass {
   kState,  // RELIABLE, TRANSIENT_LOCAL, KEEP_LAST 1 per instance: config, status, results
   kGrant,  // RELIABLE, VOLATILE, KEEP_LAST 4: step grants
-  kData,   // RELIABLE, VOLATILE, KEEP_LAST 256: lockstep data (writers never block)
-  kTrim    // RELIABLE, VOLATILE, KEEP_LAST 16: trim requests and evaluations
+  kData,   // RELIABLE, VOLATILE, KEEP_LAST 1024: lockstep data (writers never block)
+  kTrim,   // RELIABLE, VOLATILE, KEEP_LAST 16: trim requests and evaluations
+  kRepair  // RELIABLE, VOLATILE, KEEP_LAST 16: step-input re-requests and their answers
 };
 
 struct DdsOptions {
@@ -106,6 +112,8 @@ class Writer {
   Writer(Node& n, const char* topic_name, QosClass q, bool asynchronous = false)
       : type_(new PST()), w_(n.writer(topic_name, type_, q, asynchronous)) {}
   bool write(T& sample) { return w_->write(&sample); }
+  // The Fast DDS return code of a write (RETCODE_OK = 0), for diagnostics.
+  int write_code(T& sample) { return w_->write(&sample, fdds::HANDLE_NIL)(); }
   // Waits until every matched reader acknowledged what was written (at most timeout_s).
   bool wait_acked(double timeout_s) {
     const auto sec = static_cast<int>(timeout_s);

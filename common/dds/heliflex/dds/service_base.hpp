@@ -34,6 +34,14 @@ void install_signal_handlers();
 // teardown has not finished within `seconds` (recordings are flushed before this is armed).
 void arm_exit_watchdog(int code, double seconds = 5.0);
 
+// --realtime: mlockall and SCHED_FIFO at `priority` for this process and the threads it starts
+// afterwards (call before the DDS participant). Refusals are warnings: never needed for
+// correctness.
+void apply_realtime(int priority);
+// Adds --realtime PRIO (0 = off, 1..98) to a CLI11 app; the caller applies it with
+// apply_realtime before its DDS participant exists.
+void add_realtime_option(CLI::App& app, int& priority);
+
 // spdlog to stderr, one line per event: "[time] [service] [level] message".
 void setup_logging(const std::string& service, const std::string& level);
 
@@ -53,6 +61,10 @@ class StatusPublisher {
   void set_run(const std::string& run_id);
   void set_step(long long step, double t);  // no immediate publish (heartbeat carries it)
   void set_rejected(unsigned long long n);  // rejected input samples so far (heartbeat carries it)
+  void set_repaired(unsigned long long n);  // step inputs recovered by re-request so far
+  // A step done in compute_us of model time (the heartbeat carries the run's mean so far).
+  void set_step(long long step, double t, double compute_us);
+  void set_lag(double lag_ms);  // supervisor, paced runs: lateness of the last step (ms)
   const std::string& instance() const { return instance_; }
 
  private:
@@ -63,6 +75,8 @@ class StatusPublisher {
   std::mutex mu_;
   std::condition_variable cv_;
   bool quit_ = false;
+  double compute_us_ = 0;  // under mu_: model time of the steps so far
+  long long compute_steps_ = 0;
   std::thread thread_;
 };
 
@@ -73,6 +87,9 @@ struct PeerInfo {
   long long step = -1;
   std::string message;
   unsigned long long rejected_samples = 0;
+  unsigned long long repaired_inputs = 0;
+  double step_compute_us = 0;  // the peer's mean model time per step so far
+  double lag_ms = 0;           // supervisor: lateness of the last step in paced runs
   SteadyClock::time_point last_seen;
   std::string duplicate_instance;  // set when a second process claims the same service name
 };

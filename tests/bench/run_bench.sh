@@ -1,0 +1,125 @@
+#!/bin/bash
+# Distributed-run benchmarks with the processes deploy/run.sh starts (rotor, airframe, controls,
+# a monitor recording everything, the supervisor with --require-monitor), on one host. Prints a
+# table. Times things: not a ctest test. Each run has its own domain offset; processes and
+# shared-memory files are cleaned up.
+#
+#   tests/bench/run_bench.sh main [--runs N]
+#       the main job (deploy/scenarios/default.yaml: trim, derivatives, 4 s flight): flight CTR
+#       in process (heliflex-sim) and distributed, interleaved run by run; step median, p99
+#   tests/bench/run_bench.sh realtime [--duration S] [--conditions LIST]
+#       the main job's fidelity, trimmed, flown S s (default 60) in run.pacing real_time under
+#       each condition of LIST (default "quiet hog1 hog2 quiet-rt hog1-rt hog2-rt": hogN = N
+#       busy loops beside, `yes > /dev/null` at normal priority; -rt = the services with
+#       --realtime); late steps, lateness p50/p99/max, CTR
+# Common options: --bin DIR (binaries, default build/bin), --domain D (default 152).
+set -euo pipefail
+root="$(cd "$(dirname "$0")/../.." && pwd)"
+what="${1:-}"
+[ -n "$what" ] && shift
+bin="$root/build/bin"
+domain=152
+runs=3
+duration=60
+conditions="quiet hog1 hog2 quiet-rt hog1-rt hog2-rt"
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --bin) bin="$(cd "$2" && pwd)"; shift 2 ;;
+    --domain) domain="$2"; shift 2 ;;
+    --runs) runs="$2"; shift 2 ;;
+    --duration) duration="$2"; shift 2 ;;
+    --conditions) conditions="$2"; shift 2 ;;
+    *) echo "run_bench.sh: unknown argument '$1' (see the header of $0)" >&2; exit 2 ;;
+  esac
+done
+case "$what" in main|realtime) ;; *) sed -n '2,18p' "$0"; exit 2 ;; esac
+for exe in heliflex-supervisor heliflex-rotor heliflex-airframe heliflex-controls heliflex-monitor heliflex-sim; do
+  [ -x "$bin/$exe" ] || { echo "run_bench.sh: $bin/$exe missing (build first)" >&2; exit 2; }
+done
+work="$(mktemp -d /tmp/heliflex-run-bench.XXXXXX)"
+pids=()
+hogs=()
+cleanup() {
+  for p in "${pids[@]}" "${hogs[@]}"; do kill -KILL "$p" 2>/dev/null || true; done
+  wait 2>/dev/null || true
+  rm -rf "$work"
+  command -v fastdds >/dev/null && fastdds shm clean >/dev/null 2>&1 || true
+}
+trap cleanup EXIT
+field() {  # field REPORT PYTHON-EXPR-ON-t (t = report["timing"])
+  python3 -c "import json,sys; j=json.load(open(sys.argv[1])); t=j['timing']; print($2)" "$1"
+}
+
+# dist_run SCENARIO OUT REALTIME(0/1): one distributed run, as deploy/run.sh starts it.
+dist_run() {
+  local sc="$1" out="$2" rt="$3" d="$domain"
+  mkdir -p "$out"
+  local rtarg=()
+  [ "$rt" = 1 ] && rtarg=(--realtime 50)
+  pids=()
+  for svc in rotor airframe controls; do
+    "$bin/heliflex-$svc" --domain "$d" --wait-config-s 60 "${rtarg[@]}" >"$out/$svc.log" 2>&1 &
+    pids+=($!)
+  done
+  "$bin/heliflex-monitor" --domain "$d" --out "$out" --wait-s 60 >"$out/monitor.log" 2>&1 &
+  pids+=($!)
+  local suprt=()
+  [ "$rt" = 1 ] && suprt=(--realtime 40)
+  "$bin/heliflex-supervisor" --domain "$d" --scenario "$sc" --out "$out" --require-monitor \
+    "${suprt[@]}" >"$out/supervisor.log" 2>&1 || true
+  for p in "${pids[@]}"; do
+    for _ in $(seq 100); do kill -0 "$p" 2>/dev/null || break; sleep 0.1; done
+    kill -KILL "$p" 2>/dev/null || true
+  done
+  wait 2>/dev/null || true
+  pids=()
+}
+
+if [ "$what" = main ]; then
+  sc="$root/deploy/scenarios/default.yaml"
+  echo "main job ($sc), $runs runs interleaved; binaries $bin; $(date -u +%Y-%m-%dT%H:%MZ), $(nproc) CPUs"
+  printf '| run | in-process CTR | distributed CTR | ratio | step median (us) | step p99 (us) |\n|---|---|---|---|---|---|\n'
+  for i in $(seq "$runs"); do
+    "$bin/heliflex-sim" --scenario "$sc" --out "$work/sim$i" >/dev/null 2>&1
+    dist_run "$sc" "$work/dist$i" 0
+    s="$work/sim$i/report.json" r="$work/dist$i/report.json"
+    if [ "$(python3 -c "import json;print(json.load(open('$r'))['status'])")" != ok ]; then
+      echo "| $i | run failed: $(cat "$r") |"; continue
+    fi
+    printf '| %d | %.4f | %.4f | %.2f | %.0f | %.0f |\n' "$i" "$(field "$s" "t['ctr']")" \
+      "$(field "$r" "t['ctr']")" "$(python3 -c "print($(field "$r" "t['ctr']") / $(field "$s" "t['ctr']"))")" \
+      "$(field "$r" "t['step_latency_us']['median']")" "$(field "$r" "t['step_latency_us']['p99']")"
+  done
+  exit 0
+fi
+
+# realtime: the main job's fidelity, trimmed, no derivatives, flown in real time.
+sc="$work/realtime.yaml"
+sed -e "s/^derivatives: true/derivatives: false/" \
+  -e "s/^run: .*/run: {dt_s: 0.002, duration_s: $duration, pacing: real_time}/" \
+  "$root/deploy/scenarios/default.yaml" >"$sc"
+echo "real time, main job fidelity, $duration s (dt 2 ms); binaries $bin; $(date -u +%Y-%m-%dT%H:%MZ), $(nproc) CPUs"
+printf '| condition | steps | late steps | late %% | lateness p50 (ms) | p99 (ms) | max (ms) | CTR |\n|---|---|---|---|---|---|---|---|\n'
+for c in $conditions; do
+  n=0
+  case "$c" in hog1*) n=1 ;; hog2*) n=2 ;; esac
+  rt=0
+  case "$c" in *-rt) rt=1 ;; esac
+  hogs=()
+  for _ in $(seq "$n"); do yes >/dev/null & hogs+=($!); done
+  dist_run "$sc" "$work/$c" "$rt"
+  for h in "${hogs[@]}"; do kill "$h" 2>/dev/null || true; done
+  wait 2>/dev/null || true
+  hogs=()
+  r="$work/$c/report.json"
+  if [ "$(python3 -c "import json;print(json.load(open('$r'))['status'])")" != ok ]; then
+    echo "| $c | run failed: $(python3 -c "import json;print(json.load(open('$r'))['error'])") |"
+    continue
+  fi
+  printf '| %s | %d | %d | %.3f | %s | %s | %s | %.3f |\n' "$c" "$(field "$r" "t['steps']")" \
+    "$(field "$r" "t['late_steps']")" "$(field "$r" "100.0 * t['late_steps'] / t['steps']")" \
+    "$(field "$r" "'%.2f' % t.get('lateness_ms', {}).get('p50', float('nan'))")" \
+    "$(field "$r" "'%.2f' % t.get('lateness_ms', {}).get('p99', float('nan'))")" \
+    "$(field "$r" "'%.2f' % t.get('lateness_ms', {}).get('max', t['max_lateness_ms'])")" \
+    "$(field "$r" "t['ctr']")"
+done

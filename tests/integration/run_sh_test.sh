@@ -1,0 +1,37 @@
+#!/bin/bash
+# deploy/run.sh as a user runs it, with --realtime and --pin, on the two-mass system: the run
+# ends ok, the services say which priority they got (SCHED_FIFO as root, else the refusal), and
+# the recordings equal heliflex-sim's. Usage: run_sh_test.sh SOURCE_DIR DOMAIN
+set -euo pipefail
+src="$1"
+domain="$2"
+work="$(mktemp -d /tmp/heliflex-run-sh-test.XXXXXX)"
+out=""
+cleanup() {
+  [ -n "$out" ] && rm -rf "$out"
+  rm -rf "$work"
+}
+trap cleanup EXIT
+cat >"$work/s.yaml" <<'YAML'
+system: verification_two_mass
+run: {dt_s: 0.001, duration_s: 0.5, pacing: real_time}
+verification: {mass1_kg: 1, mass2_kg: 2, stiffness_n_m: 400, x2_m: 0.05}
+controls: {inputs: [{control: aux0, shape: step, start_s: 0, amplitude: 10}]}
+YAML
+out="$(HELIFLEX_NO_BUILD=1 timeout 120 "$src/deploy/run.sh" "$work/s.yaml" --domain "$domain" \
+  --realtime --pin 2>"$work/run.log" | tail -1)"
+grep -q '"status": "ok"' "$out/report.json" || { echo "run failed:"; cat "$out/report.json"; tail -20 "$work/run.log"; exit 1; }
+grep -q '"lateness_ms"' "$out/report.json" || { echo "no lateness_ms in report.json"; exit 1; }
+for svc in rotor airframe controls; do
+  if [ "$(id -u)" = 0 ]; then
+    grep -q "SCHED_FIFO priority 50, memory locked" "$out/logs/$svc.log" ||
+      { echo "$svc: no SCHED_FIFO line"; cat "$out/logs/$svc.log"; exit 1; }
+  else
+    grep -q "refused" "$out/logs/$svc.log" || { echo "$svc: no refusal line"; exit 1; }
+  fi
+done
+"$src/build/bin/heliflex-sim" --scenario "$work/s.yaml" --out "$work/sim" >/dev/null 2>&1
+for f in controls.csv airframe_state.csv rotor_loads.csv rotor_state.csv; do
+  cmp -s "$out/$f" "$work/sim/$f" || { echo "$f differs from heliflex-sim"; exit 1; }
+done
+echo "deploy/run.sh --realtime --pin: ok"
