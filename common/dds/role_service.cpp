@@ -426,8 +426,8 @@ class RoleLoop {
     if (loads_in_) drain(*loads_in_);
   }
 
-  // Paced runs: the wall-clock start of step k's slot, from this process's first grant (every
-  // service anchors there; they differ by a grant's delivery, tens of microseconds).
+  // Paced runs: the wall-clock start of step k's slot on this host's clock, from the
+  // supervisor's grants (StepGrant.wall_elapsed_s; off by a grant's delivery, tens of us).
   SteadyClock::time_point slot_start(std::int64_t k) const {
     return anchor_ + std::chrono::duration_cast<SteadyClock::duration>(
                          std::chrono::duration<double>(static_cast<double>(k) * slot_s_));
@@ -587,7 +587,13 @@ class RoleLoop {
         spdlog::info("run {} finished: {} steps", run_id_, next_k_);
         return finish(exit_code::kOk, "");
       }
-      if (grant_until_ < 0 && g.grant_until() >= 0) anchor_ = SteadyClock::now();
+      if (g.grant_until() >= 0) {
+        // Slot clock: step 0's slot began wall_elapsed_s before the supervisor sent this;
+        // the earliest estimate (the least delayed delivery) is kept.
+        const auto a = SteadyClock::now() - std::chrono::duration_cast<SteadyClock::duration>(
+                                                std::chrono::duration<double>(g.wall_elapsed_s()));
+        if (grant_until_ < 0 || a < anchor_) anchor_ = a;
+      }
       if (g.grant_until() > grant_until_) grant_until_ = g.grant_until();
     }
     return std::nullopt;
@@ -868,7 +874,7 @@ class RoleLoop {
   std::array<std::int64_t, 64> repaired_steps_ = make_unset<64>();
   bool paced_ = false;                // run.pacing real_time or factor
   double slot_s_ = 0;                 // wall seconds per step when paced
-  SteadyClock::time_point anchor_{};  // paced: start of step 0's slot (first grant here)
+  SteadyClock::time_point anchor_{};  // paced: start of step 0's slot, on this host's clock
 
   std::unique_ptr<ControlsModel> controls_;
   std::unique_ptr<RotorModel> rotor_;

@@ -295,6 +295,7 @@ class Supervisor {
     g.t(static_cast<double>(until) * s_.dt_s);
     g.dt(s_.dt_s);
     g.command(cmd);
+    g.wall_elapsed_s(start_ == SteadyClock::time_point{} ? 0.0 : seconds_since(start_));
     grant_w_.write(g);
     last_grant_sent_ = SteadyClock::now();
   }
