@@ -71,7 +71,7 @@ dist_run() {
     for _ in $(seq 100); do kill -0 "$p" 2>/dev/null || break; sleep 0.1; done
     kill -KILL "$p" 2>/dev/null || true
   done
-  wait 2>/dev/null || true
+  wait "${pids[@]}" 2>/dev/null || true  # not the busy loops, which are children too
   pids=()
 }
 
@@ -109,7 +109,7 @@ for c in $conditions; do
   for _ in $(seq "$n"); do yes >/dev/null & hogs+=($!); done
   dist_run "$sc" "$work/$c" "$rt"
   for h in "${hogs[@]}"; do kill "$h" 2>/dev/null || true; done
-  wait 2>/dev/null || true
+  [ ${#hogs[@]} -gt 0 ] && { wait "${hogs[@]}" 2>/dev/null || true; }
   hogs=()
   r="$work/$c/report.json"
   if [ "$(python3 -c "import json;print(json.load(open('$r'))['status'])")" != ok ]; then
