@@ -38,13 +38,18 @@ namespace {
 template <class S>
 class StepRing {
  public:
-  void put(const S& s) {
-    auto& slot = ring_[static_cast<std::size_t>(s.step) % ring_.size()];
-    slot = s;
+  // repaired: the sample came through a re-request (a late original of it is expected).
+  void put(const S& s, bool repaired = false) {
+    const std::size_t i = static_cast<std::size_t>(s.step) % ring_.size();
+    ring_[i] = s;
+    repaired_[i] = repaired;
   }
   const S* get(std::int64_t step) const {
     const auto& slot = ring_[static_cast<std::size_t>(step) % ring_.size()];
     return slot.step == step ? &slot : nullptr;
+  }
+  bool repaired(std::int64_t step) const {
+    return get(step) && repaired_[static_cast<std::size_t>(step) % ring_.size()];
   }
   void clear() {
     for (auto& s : ring_) s.step = -1;
@@ -52,6 +57,7 @@ class StepRing {
 
  private:
   std::array<S, 512> ring_{};
+  std::array<bool, 512> repaired_{};
 };
 
 // A step input (ControlInputs, AirframeState, RotorLoads) as its consumer sees it: the
@@ -121,13 +127,6 @@ using AirframeOut =
     OutputPort<AirframeSample, heliflex::AirframeState, heliflex::AirframeStatePubSubType>;
 using LoadsOut = OutputPort<RotorLoadsSample, heliflex::RotorLoads, heliflex::RotorLoadsPubSubType>;
 
-template <std::size_t N>
-std::array<std::int64_t, N> make_unset() {
-  std::array<std::int64_t, N> a{};
-  a.fill(-1);
-  return a;
-}
-
 // A step input is re-requested when a later step of its topic arrived first (at once), or when
 // it alone has been missing this long (its writer may still be computing: a request for a step
 // not yet computed is ignored), then again every kRepairAfter until it arrives. Not shorter:
@@ -135,8 +134,6 @@ std::array<std::int64_t, N> make_unset() {
 // repair traffic slowed the run and its monitor further (Secure.OutsidersCannotReadOrInject,
 // 2026-12-16). A sample lost on the cycle itself costs this much lateness.
 constexpr auto kRepairAfter = std::chrono::milliseconds(20);
-
-}  // namespace
 
 // --fault-drop-input: the named step inputs are discarded on arrival, as if the best-effort path
 // had lost them (test hook; the repair path must recover them).
@@ -154,8 +151,6 @@ struct FaultDrops {
     return false;
   }
 };
-
-namespace {
 
 class RoleLoop {
  public:
@@ -364,19 +359,19 @@ class RoleLoop {
   // missing step is counted as repaired.
   template <class S>
   bool accept_into(const std::string_view run_id, const S& s, StepRing<S>& ring, bool repair) {
-    const char* why = nullptr;
+    enum class Why { kNone, kForeignRun, kStepOutOfRange, kSecondSample, kNonFinite };
+    Why why = Why::kNone;
     if (run_id != run_id_)
-      why = "foreign run_id";
+      why = Why::kForeignRun;
     else if (s.step < next_k_ || s.step > n_steps_)
-      why = "step out of range";
+      why = Why::kStepOutOfRange;
     else if (ring.get(s.step))
-      why = "second sample for a step";
+      why = Why::kSecondSample;
     else if (!all_finite(s))
-      why = "non-finite value";
-    if (!why) {
-      ring.put(s);
+      why = Why::kNonFinite;
+    if (why == Why::kNone) {
+      ring.put(s, repair);
       if (repair) {
-        repaired_steps_[static_cast<std::size_t>(repaired_) % repaired_steps_.size()] = s.step;
         ++repaired_;
         status_.set_repaired(static_cast<unsigned long long>(repaired_));
         spdlog::info("step input recovered by re-request: step {}", s.step);
@@ -387,17 +382,17 @@ class RoleLoop {
     // request when the original came after all, or the late original of a repaired step (a
     // request is made after kRepairAfter, so a slow delivery is asked for too). Neither is
     // counted; a stranger's sample is.
-    const bool duplicate = why[0] == 's' && all_finite(s) && (repair || ring_repaired(s.step));
+    const bool duplicate = (why == Why::kStepOutOfRange || why == Why::kSecondSample) &&
+                           all_finite(s) && (repair || ring.repaired(s.step));
     if (duplicate) return false;
     count_rejected();
-    if (rejected_ <= 3 || rejected_ % 1000 == 0)
-      spdlog::warn("rejected sample #{} ({}: run '{}', step {})", rejected_, why, run_id, s.step);
+    if (rejected_ <= 3 || rejected_ % 1000 == 0) {
+      static constexpr const char* kWhy[] = {"", "foreign run_id", "step out of range",
+                                             "second sample for a step", "non-finite value"};
+      spdlog::warn("rejected sample #{} ({}: run '{}', step {})", rejected_,
+                   kWhy[static_cast<int>(why)], run_id, s.step);
+    }
     return false;
-  }
-
-  // Whether step k of some input was filled by a repair (the last 64 repaired steps).
-  bool ring_repaired(std::int64_t k) const {
-    return std::find(repaired_steps_.begin(), repaired_steps_.end(), k) != repaired_steps_.end();
   }
 
   template <class Port>
@@ -871,7 +866,6 @@ class RoleLoop {
   SteadyClock::time_point config_time_{};
   long long rejected_ = 0;
   long long repaired_ = 0;
-  std::array<std::int64_t, 64> repaired_steps_ = make_unset<64>();
   bool paced_ = false;                // run.pacing real_time or factor
   double slot_s_ = 0;                 // wall seconds per step when paced
   SteadyClock::time_point anchor_{};  // paced: start of step 0's slot, on this host's clock

@@ -342,13 +342,16 @@ class Supervisor {
   // As fast as possible: steps are granted up to `window` ahead of the last completed one, in
   // chunks. Paced (real_time, factor): the grant runs the window ahead as well, and the
   // controls service releases each step at its wall-clock slot (slot k = [k, k + 1) dt /
-  // factor from its first grant), so that no step waits for the supervisor. A step is late
-  // when it completes after its slot's end; behind, the run catches up.
+  // factor from start_, which every grant carries as wall_elapsed_s), so that no step waits
+  // for the supervisor. A step is late when it completes after its slot's end; behind, the
+  // run catches up.
   std::optional<RunError> step() {
     const std::int64_t n = s_.n_steps;
     const double factor = s_.pacing.real_time_factor;
     const bool paced = s_.pacing.mode != PacingMode::kAsFastAsPossible;
     const double slot_s = s_.dt_s / factor;
+    // Slot k begins at k slot_s after start_ (s).
+    auto slot_begin_s = [slot_s](std::int64_t k) { return static_cast<double>(k) * slot_s; };
     const int window = s_.window_steps;
     std::vector<SteadyClock::time_point> release(static_cast<std::size_t>(n));
     report_.step_latency_us.reserve(static_cast<std::size_t>(n));
@@ -369,8 +372,7 @@ class Supervisor {
         for (std::int64_t k = granted + 1; k <= target; ++k)
           release[static_cast<std::size_t>(k)] =
               paced ? std::max(now, start_ + std::chrono::duration_cast<SteadyClock::duration>(
-                                                 std::chrono::duration<double>(
-                                                     static_cast<double>(k) * slot_s)))
+                                                 std::chrono::duration<double>(slot_begin_s(k))))
                     : now;
         granted = target;
         grant(granted, heliflex::CMD_RUN);
@@ -389,7 +391,7 @@ class Supervisor {
               std::chrono::duration<double, std::micro>(now - from).count());
           last_done_time = now;
           if (paced) {
-            const double late_s = seconds_since(start_) - static_cast<double>(k + 1) * slot_s;
+            const double late_s = seconds_since(start_) - slot_begin_s(k + 1);
             report_.lateness_ms.push_back(late_s * 1e3);
             if (late_s > 0) {
               ++report_.late_steps;
@@ -416,7 +418,7 @@ class Supervisor {
       }
       if (paced && s_.pacing.max_lag_s > 0) {
         // How far the next step is behind the end of its slot (it may not be done yet).
-        const double lag_s = seconds_since(start_) - static_cast<double>(completed_ + 2) * slot_s;
+        const double lag_s = seconds_since(start_) - slot_begin_s(completed_ + 2);
         if (lag_s > s_.pacing.max_lag_s) {
           const auto [who, figures] = slowest();
           return RunError{who, completed_ + 1,
