@@ -30,11 +30,12 @@ function(heliflex_process_tests target)
   target_link_libraries(${target} PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json)
   target_compile_options(${target} PRIVATE ${HELIFLEX_WARNINGS})
   add_dependencies(${target} heliflex-supervisor heliflex-rotor heliflex-airframe
-    heliflex-controls heliflex-monitor heliflex-sim heliflex-modes heliflex-probe)
+    heliflex-controls heliflex-monitor heliflex-sim heliflex-modes heliflex-probe
+    heliflex-qos-reader)
 endfunction()
 
 heliflex_process_tests(integration_tests integration/lockstep_test.cpp
-  integration/modes_cli_test.cpp integration/trim_dds_test.cpp)
+  integration/modes_cli_test.cpp integration/trim_dds_test.cpp integration/observer_test.cpp)
 gtest_discover_tests(integration_tests PROPERTIES LABELS integration TIMEOUT 240)
 
 # deploy/run.sh as a user runs it (--realtime, --pin), on domain 165.
@@ -80,6 +81,32 @@ add_executable(alloc_tests unit/no_alloc_test.cpp)
 target_link_libraries(alloc_tests PRIVATE heliflex_models GTest::gtest_main)
 target_compile_options(alloc_tests PRIVATE ${HELIFLEX_WARNINGS})
 gtest_discover_tests(alloc_tests PROPERTIES LABELS unit TIMEOUT 60)
+
+add_executable(dds_unit_tests unit/stale_shm_test.cpp)
+target_link_libraries(dds_unit_tests PRIVATE heliflex_dds GTest::gtest_main)
+target_compile_options(dds_unit_tests PRIVATE ${HELIFLEX_WARNINGS})
+gtest_discover_tests(dds_unit_tests PROPERTIES LABELS unit TIMEOUT 60)
+
+# heliflex-qos-reader: a foreign Fast DDS subscriber with any reader QoS (observer tests).
+add_executable(heliflex-qos-reader support/qos_reader_main.cpp)
+target_link_libraries(heliflex-qos-reader PRIVATE heliflex_dds nlohmann_json::nlohmann_json)
+target_compile_options(heliflex-qos-reader PRIVATE ${HELIFLEX_WARNINGS})
+
+# heliflex-cyclone-reader: an outside subscriber of another DDS implementation (Cyclone DDS C
+# API, cyclonedds-dev and cyclonedds-tools from Debian, test-only; deploy/setup.sh installs them).
+find_package(CycloneDDS QUIET)
+if(CycloneDDS_FOUND)
+  enable_language(C)
+  idlc_generate(TARGET heliflex_cyclone_types FILES ${CMAKE_SOURCE_DIR}/idl/heliflex.idl)
+  add_executable(heliflex-cyclone-reader support/cyclone_reader.c)
+  target_link_libraries(heliflex-cyclone-reader PRIVATE heliflex_cyclone_types CycloneDDS::ddsc)
+  target_compile_options(heliflex-cyclone-reader PRIVATE -Wall -Wextra)
+  set_target_properties(heliflex-cyclone-reader PROPERTIES RUNTIME_OUTPUT_DIRECTORY
+    ${CMAKE_BINARY_DIR}/bin)
+  add_dependencies(integration_tests heliflex-cyclone-reader)
+else()
+  message(STATUS "Cyclone DDS not found: the foreign-vendor reader tests are skipped")
+endif()
 
 # heliflex-probe: a foreign participant for the security and input-rejection tests.
 add_executable(heliflex-probe support/probe_main.cpp)

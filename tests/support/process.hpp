@@ -24,7 +24,9 @@ namespace heliflex::test {
 
 class Process {
  public:
-  Process(const std::string& exe, const std::vector<std::string>& args, const std::string& log) {
+  // cwd: the child's working folder ("" = this one's).
+  Process(const std::string& exe, const std::vector<std::string>& args, const std::string& log,
+          const std::string& cwd = "") {
     std::vector<std::string> all{exe};
     all.insert(all.end(), args.begin(), args.end());
     std::vector<char*> argv;
@@ -35,6 +37,7 @@ class Process {
     posix_spawn_file_actions_addopen(&fa, 1, log.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
     posix_spawn_file_actions_addopen(&fa, 2, log.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
     posix_spawn_file_actions_addopen(&fa, 0, "/dev/null", O_RDONLY, 0);
+    if (!cwd.empty()) posix_spawn_file_actions_addchdir_np(&fa, cwd.c_str());
     if (posix_spawn(&pid_, exe.c_str(), &fa, nullptr, argv.data(), environ) != 0) {
       posix_spawn_file_actions_destroy(&fa);
       throw std::runtime_error("cannot start " + exe);

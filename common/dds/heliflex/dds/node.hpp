@@ -166,6 +166,14 @@ class Reader {
 };
 
 // host:pid:nonce, unique per process.
+// Removes what Fast DDS processes that no longer run left in `dir` (killed processes leave
+// their segments, port rings and semaphores, fastdds-notes.md pitfall 6): files of this user
+// named fastrtps_*, sem.fastrtps_* or fast_datasharing_* that no process maps, at least
+// min_age_s old; a segment's _el lock file only when no process holds its lock. Files of live
+// processes (other runs, other domains) are never touched. Returns how many were removed.
+// Every Node calls it before its participant exists.
+int remove_stale_shm_files(const std::string& dir = "/dev/shm", double min_age_s = 10.0);
+
 std::string make_instance_id();
 
 }  // namespace heliflex::dds
