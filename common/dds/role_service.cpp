@@ -824,11 +824,8 @@ class RoleLoop {
       return all;
     };
     auto observers_have_all = [&] {
-      const auto now = SteadyClock::now();
       for (const auto& [name, p] : peers_.observers())
-        if (p.run_id == run_id_ && p.step < last &&
-            std::chrono::duration<double>(now - p.last_seen).count() <= 0.5)
-          return false;
+        if (p.run_id == run_id_ && p.step < last && p.alive(0.5)) return false;
       return true;
     };
     while (!all_acked()) {

@@ -190,10 +190,7 @@ bool PeerTracker::poll() {
     if (!p.instance.empty() && p.instance != sample_.instance() && p.duplicate_instance.empty()) {
       p.duplicate_instance = sample_.instance();
     }
-    if (p.instance.empty()) {
-      p.instance = sample_.instance();
-      p.first_seen = SteadyClock::now();
-    }
+    if (p.instance.empty()) p.instance = sample_.instance();
     if (p.instance == sample_.instance()) {
       p.run_id = sample_.run_id();
       p.state = sample_.state();
@@ -216,11 +213,10 @@ const PeerInfo* PeerTracker::find(const std::string& service) const {
 
 int PeerTracker::observers_in(double max_silence_s, const std::string& run_id,
                               std::optional<heliflex::ServiceState> state) const {
-  const auto now = SteadyClock::now();
   int n = 0;
   for (const auto& [name, p] : observers_)
     if ((run_id.empty() || p.run_id == run_id) && (!state || p.state == *state) &&
-        std::chrono::duration<double>(now - p.last_seen).count() <= max_silence_s)
+        p.alive(max_silence_s))
       ++n;
   return n;
 }

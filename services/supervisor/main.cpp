@@ -485,8 +485,7 @@ class Supervisor {
       waiting_for.clear();
       for (const auto& name : required_) {
         const PeerInfo* p = peers_.find(name);
-        if (p && p->run_id == run_id_ && !is_final(*p) &&
-            peers_.silence_s(name, SteadyClock::now()) <= live_s)
+        if (p && p->run_id == run_id_ && !is_final(*p) && p->alive(live_s))
           waiting_for += (waiting_for.empty() ? "" : ", ") + name;
       }
       if (waiting_for.empty() || SteadyClock::now() > until) break;
@@ -531,9 +530,7 @@ class Supervisor {
       poll_peers();
       bool all = true;
       for (const auto& [name, p] : peers_.observers())
-        if (p.run_id == run_id_ && !is_final(p) &&
-            std::chrono::duration<double>(SteadyClock::now() - p.last_seen).count() <= 0.5)
-          all = false;
+        if (p.run_id == run_id_ && !is_final(p) && p.alive(0.5)) all = false;
       if (all) break;
       wait_once(20);
     }

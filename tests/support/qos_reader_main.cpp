@@ -104,27 +104,17 @@ int main(int argc, char** argv) {
     fdds::DomainParticipant* p = node.participant();
     fdds::Subscriber* sub = p->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
     std::vector<std::unique_ptr<AnyReader>> readers;
-    readers.push_back(
-        std::make_unique<TypedReader<heliflex::ControlInputs, heliflex::ControlInputsPubSubType>>(
-            p, sub, topic::kControlInputs, o));
-    readers.push_back(
-        std::make_unique<TypedReader<heliflex::AirframeState, heliflex::AirframeStatePubSubType>>(
-            p, sub, topic::kAirframeState, o));
-    readers.push_back(
-        std::make_unique<TypedReader<heliflex::RotorLoads, heliflex::RotorLoadsPubSubType>>(
-            p, sub, topic::kRotorLoads, o));
-    readers.push_back(
-        std::make_unique<TypedReader<heliflex::RotorState, heliflex::RotorStatePubSubType>>(
-            p, sub, topic::kRotorState, o));
-    readers.push_back(
-        std::make_unique<TypedReader<heliflex::StepGrant, heliflex::StepGrantPubSubType>>(
-            p, sub, topic::kStepGrant, o));
-    readers.push_back(
-        std::make_unique<TypedReader<heliflex::RunConfig, heliflex::RunConfigPubSubType>>(
-            p, sub, topic::kRunConfig, o));
-    readers.push_back(
-        std::make_unique<TypedReader<heliflex::ServiceStatus, heliflex::ServiceStatusPubSubType>>(
-            p, sub, topic::kServiceStatus, o));
+    auto add = [&]<class T, class PST>(const char* topic_name) {
+      readers.push_back(std::make_unique<TypedReader<T, PST>>(p, sub, topic_name, o));
+    };
+    using namespace heliflex;
+    add.operator()<ControlInputs, ControlInputsPubSubType>(topic::kControlInputs);
+    add.operator()<AirframeState, AirframeStatePubSubType>(topic::kAirframeState);
+    add.operator()<RotorLoads, RotorLoadsPubSubType>(topic::kRotorLoads);
+    add.operator()<RotorState, RotorStatePubSubType>(topic::kRotorState);
+    add.operator()<StepGrant, StepGrantPubSubType>(topic::kStepGrant);
+    add.operator()<RunConfig, RunConfigPubSubType>(topic::kRunConfig);
+    add.operator()<ServiceStatus, ServiceStatusPubSubType>(topic::kServiceStatus);
     const auto until = SteadyClock::now() + std::chrono::duration<double>(o.listen_s);
     while (SteadyClock::now() < until && !g_stop_requested) {
       std::this_thread::sleep_for(std::chrono::milliseconds(10));

@@ -106,8 +106,12 @@ struct PeerInfo {
   unsigned long long repaired_inputs = 0;
   double step_compute_us = 0;  // the peer's mean model time per step so far
   double lag_ms = 0;           // supervisor: lateness of the last step in paced runs
-  SteadyClock::time_point first_seen, last_seen;
+  SteadyClock::time_point last_seen;
   std::string duplicate_instance;  // set when a second process claims the same service name
+  // Its last heartbeat (every 100 ms) is at most max_silence_s old.
+  bool alive(double max_silence_s) const {
+    return std::chrono::duration<double>(SteadyClock::now() - last_seen).count() <= max_silence_s;
+  }
 };
 
 // Follows ServiceStatus samples of every peer.
