@@ -27,7 +27,7 @@ function(heliflex_process_tests target)
   target_compile_definitions(${target} PRIVATE
     HELIFLEX_BIN_DIR="${CMAKE_BINARY_DIR}/bin" HELIFLEX_TEST_TMP="${HELIFLEX_TEST_TMP}"
     HELIFLEX_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-  target_link_libraries(${target} PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json)
+  target_link_libraries(${target} PRIVATE heliflex_dds GTest::gtest_main nlohmann_json::nlohmann_json)
   target_compile_options(${target} PRIVATE ${HELIFLEX_WARNINGS})
   add_dependencies(${target} heliflex-supervisor heliflex-rotor heliflex-airframe
     heliflex-controls heliflex-monitor heliflex-sim heliflex-modes heliflex-probe
@@ -52,7 +52,7 @@ gtest_discover_tests(security_tests PROPERTIES LABELS integration TIMEOUT 240
 add_executable(lockstep_bench bench/lockstep_bench.cpp)
 target_include_directories(lockstep_bench PRIVATE support)
 target_compile_definitions(lockstep_bench PRIVATE HELIFLEX_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
-target_link_libraries(lockstep_bench PRIVATE heliflex_models)
+target_link_libraries(lockstep_bench PRIVATE heliflex_models heliflex_dds)
 target_compile_options(lockstep_bench PRIVATE ${HELIFLEX_WARNINGS})
 add_dependencies(lockstep_bench heliflex-supervisor heliflex-rotor heliflex-airframe heliflex-controls heliflex-monitor)
 

@@ -348,18 +348,23 @@ int remove_stale_shm_files(const std::string& dir, double min_age_s) {
       mapped.insert(f);
     }
   }
+  // A segment's existence lock (<segment>_el): its owner holds an flock on it while it lives,
+  // from before the segment exists until after it is gone.
+  auto lock_held = [](const std::string& lock_file) {
+    const int fd = ::open(lock_file.c_str(), O_RDONLY | O_CLOEXEC);
+    if (fd < 0) return false;
+    const bool held = ::flock(fd, LOCK_EX | LOCK_NB) != 0;
+    ::close(fd);
+    return held;
+  };
+  auto ends_with_el = [](const std::string& f) {
+    return f.size() > 3 && f.compare(f.size() - 3, 3, "_el") == 0;
+  };
   int removed = 0;
   for (const auto& f : candidates) {
-    bool stale = mapped.count(f) == 0;
-    if (stale && f.size() > 3 && f.compare(f.size() - 3, 3, "_el") == 0) {
-      // A segment's existence lock: its owner holds an flock on it while it lives.
-      stale = mapped.count(f.substr(0, f.size() - 3)) == 0;
-      const int fd = stale ? ::open(f.c_str(), O_RDONLY | O_CLOEXEC) : -1;
-      if (fd >= 0) {
-        stale = ::flock(fd, LOCK_EX | LOCK_NB) == 0;
-        ::close(fd);
-      }
-    }
+    const bool is_lock = ends_with_el(f);
+    const std::string segment = is_lock ? f.substr(0, f.size() - 3) : f;
+    const bool stale = mapped.count(segment) == 0 && !lock_held(is_lock ? f : f + "_el");
     if (stale && ::unlink(f.c_str()) == 0) ++removed;
   }
   return removed;

@@ -81,9 +81,11 @@ class Supervisor {
   }
 
  private:
-  // Status of services and observers; notes the step at which each observer was first seen.
+  // Status of services and observers; notes the step at which each observer was first seen
+  // (observers are never forgotten, so a new one shows as a longer list).
   void poll_peers() {
     peers_.poll();
+    if (peers_.observers().size() == observer_joined_.size()) return;
     for (const auto& [name, p] : peers_.observers())
       observer_joined_.try_emplace(name, completed_ + 1);
   }
