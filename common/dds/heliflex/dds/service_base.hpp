@@ -82,6 +82,8 @@ class StatusPublisher {
   void set_step(long long step, double t, double compute_us);
   void set_lag(double lag_ms);  // supervisor, paced runs: lateness of the last step (ms)
   const std::string& instance() const { return instance_; }
+  // Waits at most timeout_s until every reader has the last status (before a quick exit).
+  bool flush(double timeout_s) { return writer_.wait_acked(timeout_s); }
 
  private:
   void publish_locked();
