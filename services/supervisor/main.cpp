@@ -164,6 +164,7 @@ class Supervisor {
     c.t0(0.0);
     c.monitors_required(monitors_required_);
     config_w_.write(c);
+    config_written_ = true;
     const auto start = SteadyClock::now();
     while (true) {
       wait_once();
@@ -467,19 +468,33 @@ class Supervisor {
       grant(completed_, heliflex::CMD_STOP);
       status_.set_state(heliflex::SERVICE_DONE);
     }
-    // The final command must reach every service that is still alive before this process (and
-    // its writer) is gone: a lost last grant left a service waiting until it called the
-    // supervisor lost (seen once in CI, controls exit 3 after a good run). The services'
-    // final state (DONE or ERROR) is the acknowledgement; the command is sent again every
-    // 100 ms until then. A service silent for longer than `live_s` (dead or hung) is not
-    // waited for, so a fault ends the run within 2 s of it (README "Faults").
+    // The summary goes out with the final command, so that the services' and the observers'
+    // last steps overlap. Both must arrive before this process (and its writers) is gone: a
+    // lost last grant left a service waiting until it called the supervisor lost (seen once
+    // in CI, controls exit 3 after a good run), a lost summary leaves a monitor without
+    // run_summary.csv. Each peer's final state (DONE or ERROR) is its acknowledgement; the
+    // command is sent again every 100 ms until then. A peer silent for longer than `live_s`
+    // (dead or hung) is not waited for, so a fault ends the run within 2 s of it (README
+    // "Faults"). A service that has not taken the run config yet is waited for once the
+    // config is out: it still has to refuse it or to take the abort.
+    heliflex::RunSummary sum;
+    sum.run_id(run_id_);
+    sum.status(report_.status);
+    sum.error_service(report_.error_service);
+    sum.error_step(report_.error_step);
+    sum.reason(report_.error_reason);
+    sum.steps(report_.steps);
+    sum.sim_time_s(report_.sim_time_s);
+    sum.wall_s(report_.wall_s);
+    summary_w_.write(sum);
     const double live_s = err ? 0.5 : s_.deadlines.liveliness_s;
     const heliflex::RunCommand cmd = err ? heliflex::CMD_ABORT : heliflex::CMD_STOP;
-    auto is_final = [](const PeerInfo& p) {
-      return p.state == heliflex::SERVICE_DONE || p.state == heliflex::SERVICE_ERROR;
+    auto done_with_run = [this](const PeerInfo& p) {
+      return p.run_id == run_id_ &&
+             (p.state == heliflex::SERVICE_DONE || p.state == heliflex::SERVICE_ERROR);
     };
     // Ok: a service flushes its last samples to the monitors (at most 2 s) before its DONE.
-    const auto until = SteadyClock::now() + std::chrono::milliseconds(err ? 500 : 3000);
+    const auto until = SteadyClock::now() + std::chrono::milliseconds(err ? 800 : 3000);
     std::string waiting_for;
     while (true) {
       wait_once(20);
@@ -487,9 +502,13 @@ class Supervisor {
       waiting_for.clear();
       for (const auto& name : required_) {
         const PeerInfo* p = peers_.find(name);
-        if (p && p->run_id == run_id_ && !is_final(*p) && p->alive(live_s))
+        if (p && (p->run_id == run_id_ || config_written_) && !done_with_run(*p) &&
+            p->alive(live_s))
           waiting_for += (waiting_for.empty() ? "" : ", ") + name;
       }
+      for (const auto& [name, p] : peers_.observers())
+        if (p.run_id == run_id_ && !done_with_run(p) && p.alive(0.5))
+          waiting_for += (waiting_for.empty() ? "" : ", ") + name;
       if (waiting_for.empty() || SteadyClock::now() > until) break;
       if (seconds_since(last_grant_sent_) > 0.1) grant(completed_, cmd);
     }
@@ -501,43 +520,14 @@ class Supervisor {
                                   p.rejected_samples, p.repaired_inputs});
     }
     // Every observer seen (one that never had the config is listed too: it was there).
-    auto list_observers = [this] {
-      report_.observers.clear();
-      for (const auto& [name, p] : peers_.observers()) {
-        const auto it = observer_joined_.find(name);
-        report_.observers.push_back({name, state_name(p.state), p.message, p.rejected_samples,
-                                     it == observer_joined_.end() ? -1 : it->second, p.step});
-      }
-    };
-    list_observers();
+    for (const auto& [name, p] : peers_.observers()) {
+      const auto it = observer_joined_.find(name);
+      report_.observers.push_back({name, state_name(p.state), p.message, p.rejected_samples,
+                                   it == observer_joined_.end() ? -1 : it->second, p.step});
+    }
     if (peers_.stale_samples() > 0)
       spdlog::warn("ignored {} status samples of processes serving other runs",
                    peers_.stale_samples());
-    write_report(report_, out_dir_);
-    heliflex::RunSummary sum;
-    sum.run_id(run_id_);
-    sum.status(report_.status);
-    sum.error_service(report_.error_service);
-    sum.error_step(report_.error_step);
-    sum.reason(report_.error_reason);
-    sum.steps(report_.steps);
-    sum.sim_time_s(report_.sim_time_s);
-    sum.wall_s(report_.wall_s);
-    summary_w_.write(sum);
-    // The observers that are alive get the summary before this process goes (it ends their
-    // recording): they report DONE or ERROR once they have it. Bounded, and a stopped or dead
-    // observer (silent for 0.5 s) is not waited for.
-    const auto summary_until = SteadyClock::now() + std::chrono::milliseconds(err ? 400 : 2500);
-    while (SteadyClock::now() < summary_until) {
-      poll_peers();
-      bool all = true;
-      for (const auto& [name, p] : peers_.observers())
-        if (p.run_id == run_id_ && !is_final(p) && p.alive(0.5)) all = false;
-      if (all) break;
-      wait_once(20);
-    }
-    // Again with the observers' final states (the report above stands if we are killed here).
-    list_observers();
     write_report(report_, out_dir_);
     const auto lat = latency_stats(report_.step_latency_us);
     if (configured_) spdlog::info("{} (last heartbeats)", slowest().second);
@@ -572,6 +562,7 @@ class Supervisor {
   std::string run_id_;
   RunReport report_;
   bool discovered_once_ = false, configured_ = false;
+  bool config_written_ = false;  // the RunConfig is out: every live service must answer it
   std::int64_t completed_ = -1, af_last_ = -1;
   std::map<std::string, long long> observer_joined_;  // observer name -> step when first seen
   SteadyClock::time_point start_{}, last_grant_sent_{};
