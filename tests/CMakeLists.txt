@@ -35,8 +35,13 @@ function(heliflex_process_tests target)
 endfunction()
 
 heliflex_process_tests(integration_tests integration/lockstep_test.cpp
-  integration/modes_cli_test.cpp integration/trim_dds_test.cpp integration/observer_test.cpp)
+  integration/modes_cli_test.cpp integration/trim_dds_test.cpp)
 gtest_discover_tests(integration_tests PROPERTIES LABELS integration TIMEOUT 240)
+
+# Observers and fault exits, serial: they measure how fast every process is gone after a
+# fault, which a second test's processes on the 2-core machine delay by seconds.
+heliflex_process_tests(observer_tests integration/observer_test.cpp)
+gtest_discover_tests(observer_tests PROPERTIES LABELS integration TIMEOUT 240 RUN_SERIAL ON)
 
 # deploy/run.sh as a user runs it (--realtime, --pin), on domain 165.
 add_test(NAME deploy.run_sh
@@ -103,7 +108,7 @@ if(CycloneDDS_FOUND)
   target_compile_options(heliflex-cyclone-reader PRIVATE -Wall -Wextra)
   set_target_properties(heliflex-cyclone-reader PROPERTIES RUNTIME_OUTPUT_DIRECTORY
     ${CMAKE_BINARY_DIR}/bin)
-  add_dependencies(integration_tests heliflex-cyclone-reader)
+  add_dependencies(observer_tests heliflex-cyclone-reader)
 else()
   message(STATUS "Cyclone DDS not found: the foreign-vendor reader tests are skipped")
 endif()

@@ -145,13 +145,16 @@ class Monitor {
         spdlog::info("recorded run {} in {}", config_.run_id(), rec_->dir());
         return summary_->status() == "ok" ? exit_code::kOk : exit_code::kPeerFault;
       }
-      // The supervisor is lost after deadlines.liveliness_s without its heartbeat once the
-      // run's samples have stopped too (a killed supervisor: the services stop at the end of
-      // their grant). While samples still arrive, the run is alive and a late heartbeat is
-      // load (a secure run at CTR 5 delayed it past 1 s): 1 s more is allowed then.
-      const bool samples_flowing = seconds_since(last_sample_) < 0.5;
+      // The supervisor is lost after deadlines.liveliness_s + 1 s without its heartbeat (a
+      // secure run under load delayed it past 1 s while the run went on), or after
+      // liveliness_s once a service of the run says so too (a killed supervisor: the services
+      // report "supervisor lost" after liveliness_s; the monitor then ends with them).
+      bool service_failed = false;
+      for (const auto& [name, p] : peers_.peers())
+        if (name != "supervisor" && p.run_id == run_id_ && p.state == heliflex::SERVICE_ERROR)
+          service_failed = true;
       if (peers_.silence_s("supervisor", config_time_) >
-          liveliness_s_ + (samples_flowing ? 1.0 : 0.0)) {
+          liveliness_s_ + (service_failed ? 0.0 : 1.0)) {
         rec_->flush();
         spdlog::error("supervisor lost; recording of {} flushed to {}", config_.run_id(),
                       rec_->dir());
@@ -267,10 +270,7 @@ class Monitor {
   // Records a sample only if it belongs to the run, its step is in the run and its values are
   // finite; anything else is counted (ServiceStatus.rejected_samples) and dropped.
   bool keep(std::string_view run_id, long long step, bool finite) {
-    if (run_id == run_id_ && step >= 0 && step <= n_steps_ && finite) {
-      last_sample_ = SteadyClock::now();
-      return true;
-    }
+    if (run_id == run_id_ && step >= 0 && step <= n_steps_ && finite) return true;
     ++rejected_;
     status_.set_rejected(rejected_);
     if (rejected_ <= 3) spdlog::warn("rejected sample (run '{}', step {})", run_id, step);
@@ -447,7 +447,6 @@ class Monitor {
   SteadyClock::time_point all_matched_since_{};  // every reader matched since (else epoch)
   bool warned_unmatched_ = false;                // the not-matched warning is given once
   SteadyClock::time_point config_time_{};
-  SteadyClock::time_point last_sample_{};  // the last sample of the run that was kept
   double liveliness_s_ = 1.0;
   long long n_steps_ = 0, last_step_ = -1;  // last_step_: controls
   long long last_airframe_ = -1, last_loads_ = -1, last_rotor_state_ = -1, last_blade_ = -1;
