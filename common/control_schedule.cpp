@@ -28,9 +28,26 @@ double input_shape_value(InputShape shape, double t, double start, double w) {
 }
 
 ControlSchedule parse_control_schedule(const YamlFields& c) {
-  c.only_keys({"trim", "inputs"});
+  c.only_keys({"source", "trim", "inputs", "stale_input_s", "replay_file"});
   ControlSchedule s;
   constexpr double kDeg = std::numbers::pi / 180.0;
+  const std::string source = c.choice("source", {"schedule", "live", "replay"}, "schedule");
+  s.source = source == "live"     ? ControlSource::kLive
+             : source == "replay" ? ControlSource::kReplay
+                                  : ControlSource::kSchedule;
+  if (s.source != ControlSource::kSchedule && c.has("inputs"))
+    throw ConfigError(c.file(), c.path("inputs"),
+                      "scheduled inputs only with source: schedule (this is " + source + ")");
+  if (c.has("stale_input_s") && s.source != ControlSource::kLive)
+    throw ConfigError(c.file(), c.path("stale_input_s"), "only with source: live");
+  if (s.source == ControlSource::kLive) s.stale_input_s = c.number("stale_input_s", 0.01, 60, 0.5);
+  if (c.has("replay_file") && s.source != ControlSource::kReplay)
+    throw ConfigError(c.file(), c.path("replay_file"), "only with source: replay");
+  if (s.source == ControlSource::kReplay) {
+    s.replay_file = c.text("replay_file");
+    if (s.replay_file.empty())
+      throw ConfigError(c.file(), c.path("replay_file"), "must name a controls.csv");
+  }
   if (const auto t = c.optional_child("trim")) {
     t->only_keys({"theta0_deg", "theta1s_deg", "theta1c_deg", "theta0tr_deg", "aux0", "aux1",
                   "aux2", "aux3"});

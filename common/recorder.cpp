@@ -2,8 +2,14 @@
 
 #include <fmt/format.h>
 
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <stdexcept>
+
+#include "heliflex/errors.hpp"
 
 namespace heliflex {
 
@@ -49,6 +55,10 @@ void start(std::string& s, std::int64_t step, double t) {
 }
 }  // namespace
 
+constexpr const char* kControlsHeader =
+    "step,t[s],theta0[rad],theta1s[rad],theta1c[rad],theta0tr[rad],aux0[N],aux1[N],aux2[N],"
+    "aux3[N]";
+
 CsvRecorder::CsvRecorder(const std::string& dir)
     : dir_(dir),
       controls_(in_dir(dir, "controls.csv")),
@@ -58,9 +68,7 @@ CsvRecorder::CsvRecorder(const std::string& dir)
       blade_loads_(in_dir(dir, "blade_loads.csv")),
       status_(in_dir(dir, "service_status.csv")),
       last_flush_(std::chrono::steady_clock::now()) {
-  controls_.header(
-      "step,t[s],theta0[rad],theta1s[rad],theta1c[rad],theta0tr[rad],aux0[N],aux1[N],aux2[N],"
-      "aux3[N]");
+  controls_.header(kControlsHeader);
   airframe_.header(
       "step,t[s],x_earth[m],y_earth[m],z_earth[m],u[m/s],v[m/s],w[m/s],p[rad/s],q[rad/s],"
       "r[rad/s],q_w,q_x,q_y,q_z,phi[rad],theta[rad],psi[rad],u_dot[m/s2],v_dot[m/s2],"
@@ -164,6 +172,48 @@ void CsvRecorder::flush() {
   blade_loads_.flush();
   status_.flush();
   last_flush_ = std::chrono::steady_clock::now();
+}
+
+std::vector<ControlSample> read_controls_csv(const std::string& file) {
+  std::ifstream in(file);
+  if (!in) throw ConfigError(file, "(file)", "cannot be read (a run folder's controls.csv)");
+  std::string line;
+  if (!std::getline(in, line) || line != kControlsHeader)
+    throw ConfigError(file, "line 1",
+                      std::string("not a controls.csv: the header must be ") + kControlsHeader);
+  std::vector<ControlSample> rows;
+  long long n = 1;
+  while (std::getline(in, line)) {
+    ++n;
+    const std::string where = "line " + std::to_string(n);
+    ControlSample c;
+    std::array<double, 9> v{};
+    const char* p = line.c_str();
+    char* end = nullptr;
+    errno = 0;
+    const long long step = std::strtoll(p, &end, 10);
+    bool ok = end != p && *end == ',' && errno == 0;
+    for (std::size_t i = 0; ok && i < v.size(); ++i) {
+      p = end + 1;
+      v[i] = std::strtod(p, &end);
+      ok = end != p && std::isfinite(v[i]) && *end == (i + 1 == v.size() ? '\0' : ',');
+    }
+    if (!ok)
+      throw ConfigError(file, where, "expected a step and 9 finite numbers separated by commas");
+    if (step != static_cast<long long>(rows.size()))
+      throw ConfigError(file, where,
+                        fmt::format("step {} where step {} was due (steps 0, 1, 2, ... in order)",
+                                    step, rows.size()));
+    c.step = step;
+    c.t = v[0];
+    c.theta0 = v[1];
+    c.theta1s = v[2];
+    c.theta1c = v[3];
+    c.theta0tr = v[4];
+    for (int i = 0; i < 4; ++i) c.aux[i] = v[5 + i];
+    rows.push_back(c);
+  }
+  return rows;
 }
 
 void CsvRecorder::maybe_flush() {

@@ -5,6 +5,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "heliflex/control_schedule.hpp"
 #include "heliflex/errors.hpp"
 #include "heliflex/yaml_fields.hpp"
 
@@ -94,6 +95,19 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& name) {
     s.deadlines.liveliness_s = d->number("liveliness_s", 0.3, 600, s.deadlines.liveliness_s);
     s.deadlines.trim_evaluation_s =
         d->number("trim_evaluation_s", 0.5, 3600, s.deadlines.trim_evaluation_s);
+  }
+  if (const auto c = top.optional_child("controls")) {
+    s.controls_source = parse_control_schedule(*c).source;
+    if (s.controls_source == ControlSource::kLive) {
+      if (s.pacing.mode == PacingMode::kAsFastAsPossible)
+        throw ConfigError(name, "controls.source",
+                          "live needs run.pacing real_time or factor (a pilot flies in wall-clock "
+                          "time; this run is as_fast_as_possible)");
+      if (s.system != "bo105")
+        throw ConfigError(name, "controls.source",
+                          "live needs an aircraft's control travel (system bo105); allowed for " +
+                              s.system + ": schedule, replay");
+    }
   }
   return s;
 }

@@ -10,6 +10,7 @@ PACKAGES=(
   openssl libssl-dev
   cyclonedds-dev cyclonedds-tools
   clang libclang-rt-14-dev
+  libsdl2-dev
 )
 missing=()
 for p in "${PACKAGES[@]}"; do

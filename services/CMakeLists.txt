@@ -3,7 +3,7 @@ add_subdirectory(airframe)
 
 # heliflex_models: the model of each role for a scenario (models.hpp) and the in-process
 # harness; links every model library.
-add_library(heliflex_models STATIC models/models.cpp models/harness.cpp models/trim.cpp models/trim_report.cpp)
+add_library(heliflex_models STATIC models/models.cpp models/harness.cpp models/trim.cpp models/trim_report.cpp models/pilot_controls.cpp)
 target_link_libraries(heliflex_models PUBLIC heliflex_core heliflex_rotor_model heliflex_airframe_model)
 target_include_directories(heliflex_models PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/models)
 target_compile_definitions(heliflex_models PRIVATE HELIFLEX_DEFAULT_DATA_DIR="${CMAKE_SOURCE_DIR}/deploy/aircraft")
@@ -19,3 +19,14 @@ target_compile_options(heliflex-sim PRIVATE ${HELIFLEX_WARNINGS})
 add_executable(heliflex-report report/main.cpp)
 target_link_libraries(heliflex-report PRIVATE heliflex_core CLI11::CLI11)
 target_compile_options(heliflex-report PRIVATE ${HELIFLEX_WARNINGS})
+
+# heliflex-stick: a pilot on the domain (PilotInput from a joystick through SDL2, or a script).
+find_package(SDL2 REQUIRED)
+add_library(heliflex_stick STATIC stick/stick.cpp stick/stick_device.cpp)
+target_link_libraries(heliflex_stick PUBLIC heliflex_models SDL2::SDL2)
+target_include_directories(heliflex_stick PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/stick)
+target_compile_options(heliflex_stick PRIVATE ${HELIFLEX_WARNINGS})
+add_executable(heliflex-stick stick/main.cpp)
+target_link_libraries(heliflex-stick PRIVATE heliflex_stick heliflex_dds)
+target_compile_definitions(heliflex-stick PRIVATE HELIFLEX_STICKS_DIR="${CMAKE_SOURCE_DIR}/deploy/sticks")
+target_compile_options(heliflex-stick PRIVATE ${HELIFLEX_WARNINGS})

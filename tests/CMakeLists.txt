@@ -9,6 +9,13 @@ target_compile_definitions(unit_tests PRIVATE HELIFLEX_SOURCE_DIR="${CMAKE_SOURC
 target_compile_options(unit_tests PRIVATE ${HELIFLEX_WARNINGS})
 gtest_discover_tests(unit_tests PROPERTIES LABELS unit TIMEOUT 60)
 
+# Live and replayed controls, heliflex-stick's script and device mapping (SDL's virtual joystick).
+add_executable(pilot_tests unit/pilot_test.cpp)
+target_link_libraries(pilot_tests PRIVATE heliflex_stick GTest::gtest_main)
+target_compile_definitions(pilot_tests PRIVATE HELIFLEX_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+target_compile_options(pilot_tests PRIVATE ${HELIFLEX_WARNINGS})
+gtest_discover_tests(pilot_tests PROPERTIES LABELS unit TIMEOUT 60)
+
 add_executable(validation_tests validation/two_mass_test.cpp validation/modes_test.cpp
   validation/airframe_test.cpp validation/rotor_numerics_test.cpp validation/kinematics_test.cpp
   validation/loads_test.cpp validation/elastic_rotor_test.cpp validation/rotor_aero_test.cpp
@@ -31,11 +38,11 @@ function(heliflex_process_tests target)
   target_compile_options(${target} PRIVATE ${HELIFLEX_WARNINGS})
   add_dependencies(${target} heliflex-supervisor heliflex-rotor heliflex-airframe
     heliflex-controls heliflex-monitor heliflex-sim heliflex-modes heliflex-probe
-    heliflex-qos-reader)
+    heliflex-qos-reader heliflex-stick)
 endfunction()
 
 heliflex_process_tests(integration_tests integration/lockstep_test.cpp
-  integration/modes_cli_test.cpp integration/trim_dds_test.cpp)
+  integration/modes_cli_test.cpp integration/trim_dds_test.cpp integration/pilot_test.cpp)
 gtest_discover_tests(integration_tests PROPERTIES LABELS integration TIMEOUT 240)
 
 # Observers and fault exits, serial: they measure how fast every process is gone after a

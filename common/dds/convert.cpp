@@ -23,6 +23,27 @@ void to_idl(const ControlSample& c, const std::string& run_id, heliflex::Control
   m.theta0tr(c.theta0tr);
   m.aux(c.aux);
 }
+void to_idl(const PilotSample& p, const std::string& source, heliflex::PilotInput& m) {
+  m.source(source);
+  m.sequence_number(p.sequence);
+  m.collective(p.collective);
+  m.longitudinal(p.longitudinal);
+  m.lateral(p.lateral);
+  m.pedals(p.pedals);
+  m.trim_release(p.trim_release);
+  m.scas_on(p.scas_on);
+}
+
+void from_idl(const heliflex::PilotInput& m, PilotSample& p) {
+  p.sequence = m.sequence_number();
+  p.collective = m.collective();
+  p.longitudinal = m.longitudinal();
+  p.lateral = m.lateral();
+  p.pedals = m.pedals();
+  p.trim_release = m.trim_release();
+  p.scas_on = m.scas_on();
+}
+
 void from_idl(const heliflex::ControlInputs& m, ControlSample& c) {
   c.step = m.step();
   c.t = m.t();

@@ -232,6 +232,7 @@ namespace {
 int depth_of(QosClass q) {
   switch (q) {
     case QosClass::kState:
+    case QosClass::kPilot:
       return 1;
     case QosClass::kGrant:
       return 4;

@@ -13,10 +13,12 @@
 #include <string_view>
 
 #include "heliflex/build_id.hpp"
+#include "heliflex/control_schedule.hpp"
 #include "heliflex/dds/convert.hpp"
 #include "heliflex/dds/service_base.hpp"
 #include "heliflex/errors.hpp"
 #include "heliflex/models.hpp"
+#include "heliflex/pilot_controls.hpp"
 #include "heliflex/trim.hpp"
 
 namespace heliflex::dds {
@@ -221,6 +223,13 @@ class RoleLoop {
       switch (role_) {
         case Role::kControls:
           controls_ = make_controls_model(scenario_);
+          if (controls_->live()) {
+            pilot_r_.emplace(node_, topic::kPilotInput, QosClass::kPilot);
+            stale_input_s_ =
+                parse_control_schedule(YamlFields(scenario_.root, scenario_.file).child("controls"))
+                    .stale_input_s;
+            status_.set_note(kNoPilotYet);
+          }
           break;
         case Role::kRotor:
           rotor_ = make_rotor_model(scenario_);
@@ -450,6 +459,7 @@ class RoleLoop {
       if (role_ == Role::kControls) {
         // Paced: step k is released at its wall-clock slot (behind it: at once, catching up).
         if (paced_ && t_start < slot_start(k)) break;
+        if (pilot_r_) take_pilot_input(t_start);
         controls_out_->write(controls_->inputs(k, t), run_id_);
       } else if (role_ == Role::kRotor) {
         const ControlSample* c = controls_in_->ring.get(k);
@@ -477,6 +487,46 @@ class RoleLoop {
     }
     return progress;
   }
+
+  // Live controls: the newest valid PilotInput goes to the model before a step is released
+  // (samples are taken here, at the step's slot, not as they arrive: one wake-up per step). A
+  // sample out of its travel or non-finite is refused and counted, never clamped. No valid
+  // sample for stale_input_s: the model holds the last, and the status says so.
+  void take_pilot_input(SteadyClock::time_point now) {
+    PilotSample p;
+    while (pilot_r_->take(pilot_msg_)) {
+      from_idl(pilot_msg_, p);
+      const std::string problem = pilot_sample_problem(p);
+      if (!problem.empty()) {
+        count_rejected();
+        if (rejected_ <= 3 || rejected_ % 1000 == 0)
+          spdlog::warn("rejected pilot input #{} from '{}' (sequence {}): {}", rejected_,
+                       pilot_msg_.source().c_str(), p.sequence, problem);
+        continue;
+      }
+      if (pilot_msg_.source() != pilot_source_) {
+        pilot_source_ = pilot_msg_.source();
+        spdlog::info("flying the pilot input of '{}'", pilot_source_);
+      }
+      controls_->set_pilot(p);
+      last_pilot_at_ = now;
+      have_pilot_ = true;
+    }
+    const bool stale =
+        have_pilot_ && std::chrono::duration<double>(now - last_pilot_at_).count() > stale_input_s_;
+    const char* note = !have_pilot_ ? kNoPilotYet : stale ? kPilotStale : "";
+    if (note != pilot_note_) {
+      if (note == kPilotStale)
+        spdlog::warn("no pilot input for {} s at step {}: holding the last", stale_input_s_,
+                     next_k_);
+      else if (note[0] == 0)
+        spdlog::info("pilot input live at step {}", next_k_);
+      status_.set_note(note);
+      pilot_note_ = note;
+    }
+  }
+  static constexpr const char* kNoPilotYet = "no pilot input yet: holding the trim";
+  static constexpr const char* kPilotStale = "pilot input stale: holding the last";
 
   std::string missing_input() const {
     if (role_ == Role::kControls) return "";
@@ -785,6 +835,7 @@ class RoleLoop {
       if (!running && grant_until_ >= 0) {
         running = true;
         status_.set_state(heliflex::SERVICE_RUNNING);
+        if (pilot_r_) status_.set_note(pilot_note_);
       }
       answer_requests();
       drain_inputs();
@@ -891,6 +942,14 @@ class RoleLoop {
   SteadyClock::time_point anchor_{};  // paced: start of step 0's slot, on this host's clock
 
   std::unique_ptr<ControlsModel> controls_;
+  // Live controls (controls.source: live).
+  std::optional<Reader<heliflex::PilotInput, heliflex::PilotInputPubSubType>> pilot_r_;
+  heliflex::PilotInput pilot_msg_;
+  double stale_input_s_ = 0.5;
+  bool have_pilot_ = false;
+  SteadyClock::time_point last_pilot_at_{};
+  std::string pilot_source_;
+  const char* pilot_note_ = kNoPilotYet;
   std::unique_ptr<RotorModel> rotor_;
   std::unique_ptr<AirframeModel> airframe_;
   RotorOutput rotor_out_;

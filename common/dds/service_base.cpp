@@ -177,6 +177,11 @@ void StatusPublisher::set_step(long long step, double t, double compute_us) {
   ++compute_steps_;
 }
 
+void StatusPublisher::set_note(const std::string& note) {
+  std::lock_guard<std::mutex> lk(mu_);
+  if (status_.state() != heliflex::SERVICE_ERROR) status_.message(note);
+}
+
 void StatusPublisher::set_lag(double lag_ms) {
   std::lock_guard<std::mutex> lk(mu_);
   status_.lag_ms(lag_ms);

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "heliflex/messages.hpp"
+#include "heliflex/scenario.hpp"
 #include "heliflex/yaml_fields.hpp"
 
 namespace heliflex {
@@ -22,15 +23,20 @@ struct ControlInput {
 };
 
 struct ControlSchedule {
-  ControlSample trim;  // held values (step, t unused)
-  std::vector<ControlInput> inputs;
+  ControlSample trim;  // held values (step, t unused); live: the controls before a pilot input
+  std::vector<ControlInput> inputs;  // schedule only
+  ControlSource source = ControlSource::kSchedule;
+  double stale_input_s = 0.5;  // live: no PilotInput for this long = stale, the last is held (s)
+  std::string replay_file;     // replay: a run folder's controls.csv, as given (this host's path)
 };
 
 // Shape value in [-1, 1] at time t for an input starting at start_s with unit width w.
 double input_shape_value(InputShape shape, double t, double start_s, double width_s);
 
-// Reads the `controls` section: {trim: {theta0_deg, theta1s_deg, theta1c_deg, theta0tr_deg,
-// aux0..aux3}, inputs: [{control, shape, start_s, width_s, amplitude_deg | amplitude}]}.
+// Reads the `controls` section: {source: schedule | live | replay, trim: {theta0_deg,
+// theta1s_deg, theta1c_deg, theta0tr_deg, aux0..aux3}, inputs: [{control, shape, start_s,
+// width_s, amplitude_deg | amplitude}] (schedule), stale_input_s (live), replay_file (replay)}.
+// Reads no file (the replay file is read by the controls model).
 ControlSchedule parse_control_schedule(const YamlFields& controls);
 
 ControlSample evaluate_schedule(const ControlSchedule& s, std::int64_t step, double t);

@@ -21,6 +21,19 @@ struct ControlSample {
   std::array<double, 4> aux{};  // verification systems: external inputs (N)
 };
 
+// The pilot's controls as a stick, a cockpit or a script writes them (PilotInput topic):
+// positions as fractions of each control's travel. Turned into blade angles by the aircraft's
+// control travel (services/models/heliflex/pilot_controls.hpp).
+struct PilotSample {
+  std::uint64_t sequence = 0;  // +1 per sample of one source
+  double collective = 0;       // 0 (lever full down) .. 1 (full up)
+  double longitudinal = 0;     // -1 (stick full aft) .. 1 (full forward)
+  double lateral = 0;          // -1 (stick full left) .. 1 (full right)
+  double pedals = 0;           // -1 (left pedal full in) .. 1 (right pedal full in)
+  bool trim_release = false;   // button: the stick's trim release is held
+  bool scas_on = false;        // button: stability augmentation engaged
+};
+
 struct AirframeSample {
   std::int64_t step = 0;
   double t = 0;                                  // s

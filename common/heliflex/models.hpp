@@ -21,6 +21,11 @@ class ControlsModel {
  public:
   virtual ~ControlsModel() = default;
   virtual ControlSample inputs(std::int64_t step, double t) = 0;
+  // Live controls (controls.source: live) fly the pilot's newest valid input: the shell passes
+  // it in before each step it releases (none yet, or stale: it passes nothing and the last is
+  // held; the scenario's controls.trim before the first).
+  virtual bool live() const { return false; }
+  virtual void set_pilot(const PilotSample& /*p*/) {}
 };
 
 class RotorModel {

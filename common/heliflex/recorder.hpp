@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "heliflex/messages.hpp"
 
@@ -57,5 +58,10 @@ class CsvRecorder {
   std::string line_;  // reused buffer
   std::chrono::steady_clock::time_point last_flush_;
 };
+
+// The controls a run flew, read back from its controls.csv (controls.source: replay): every
+// step from 0 in order, values exact (17 digits). ConfigError naming the file and line for
+// anything else.
+std::vector<ControlSample> read_controls_csv(const std::string& file);
 
 }  // namespace heliflex

@@ -11,6 +11,10 @@ namespace heliflex {
 
 enum class PacingMode { kAsFastAsPossible, kRealTime, kFactor };
 
+// Where the controls come from (controls.source): the scenario's schedule; the newest
+// PilotInput of a live pilot, turned into blade angles at each step; or a recorded controls.csv.
+enum class ControlSource { kSchedule, kLive, kReplay };
+
 // Most observers a run may wait for (run.require_monitors). Any number more may watch.
 constexpr int kMaxRequiredMonitors = 32;
 
@@ -46,6 +50,7 @@ struct Scenario {
   int require_monitors = 0;
   Pacing pacing;
   Deadlines deadlines;
+  ControlSource controls_source = ControlSource::kSchedule;  // controls.source
   std::string trim_type = "none";  // bo105: "free_flight", "wind_tunnel" (in process) or "none"
   int trim_max_iterations = 25;    // free-flight trim: Newton iterations before giving up
   bool derivatives = false;        // bo105 with trim: stability and control derivatives

@@ -51,3 +51,16 @@ rotor:
   shaft_tilt_rad: 0.0524              # 3 deg forward [P] [H]
   hub_height_m: 1.48                  # h_r, hub above the CG [P]
   cg_ahead_of_hub_m: 0.08             # x_cg, 0.0163 R [P], positive for a CG ahead of the hub
+# Control travel for live controls (controls.source: live; heliflex-stick, PilotInput). ASSUMED:
+# no public source here gives the Bo 105's blade-angle ranges per stick travel. The values are
+# chosen to contain the flight-test trim from hover to 100 kt (bo105-flight-test-trim.csv:
+# theta0 12-14.5 deg at the root, theta1s 2 to -3.2 deg, theta1c 1.1-2.9 deg, theta0tr 2.6-10.6
+# deg) with room for manoeuvres. Signs follow the
+# rotor's convention (README "Live controls"): stick forward lowers theta1s (disc forward),
+# stick right lowers theta1c (roll to starboard), right pedal lowers theta0tr (nose right).
+controls:
+  centre: trim                        # stick centred, lever at mid travel = the trim
+  collective_deg: {at_min: 0.0, at_max: 18.0}     # theta0, lever down .. up
+  longitudinal_deg: {at_min: 10.0, at_max: -10.0} # theta1s, stick aft .. forward
+  lateral_deg: {at_min: 7.0, at_max: -7.0}        # theta1c, stick left .. right
+  pedals_deg: {at_min: 20.0, at_max: -8.0}        # theta0tr, left pedal .. right pedal

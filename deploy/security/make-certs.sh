@@ -171,7 +171,7 @@ XML
 sign governance.xml governance.p7s
 
 # Who writes and reads what: the README topic table.
-readable_all="RunConfig ServiceStatus StepGrant ControlInputs AirframeState RotorLoads RotorState BladeLoads TrimPoint TrimEvaluation TrimResult RunSummary"
+readable_all="RunConfig ServiceStatus StepGrant PilotInput ControlInputs AirframeState RotorLoads RotorState BladeLoads TrimPoint TrimEvaluation TrimResult RunSummary"
 identity supervisor
 permissions supervisor "RunConfig ServiceStatus StepGrant TrimPoint TrimResult RunSummary" \
   "ServiceStatus AirframeState TrimEvaluation"
@@ -184,7 +184,10 @@ permissions airframe "ServiceStatus AirframeState TrimEvaluation StepInputReques
   "RunConfig ServiceStatus StepGrant ControlInputs RotorLoads TrimPoint TrimEvaluation TrimResult StepInputRequest repair/ControlInputs repair/RotorLoads"
 identity controls
 permissions controls "ServiceStatus ControlInputs repair/ControlInputs" \
-  "RunConfig ServiceStatus StepGrant TrimResult StepInputRequest"
+  "RunConfig ServiceStatus StepGrant TrimResult StepInputRequest PilotInput"
+# The pilot (heliflex-stick, a cockpit): writes PilotInput and nothing else of the run.
+identity pilot
+permissions pilot "PilotInput" "ServiceStatus"
 # Monitors read everything and write only their own ServiceStatus (so that a supervisor started
 # with --require-monitor can see them).
 for i in $(seq 1 "$monitors"); do

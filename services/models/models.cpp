@@ -2,6 +2,8 @@
 // verification system, or the Bo 105 (elastic rotor, rigid-body airframe, scheduled controls).
 #include "heliflex/models.hpp"
 
+#include <fmt/format.h>
+
 #include <cstdlib>
 #include <filesystem>
 
@@ -9,6 +11,8 @@
 #include "heliflex/bo105_system.hpp"
 #include "heliflex/control_schedule.hpp"
 #include "heliflex/errors.hpp"
+#include "heliflex/pilot_controls.hpp"
+#include "heliflex/recorder.hpp"
 #include "heliflex/rotor/rotor_role.hpp"
 #include "heliflex/two_mass.hpp"
 
@@ -24,6 +28,38 @@ class ScheduledControls final : public ControlsModel {
 
  private:
   ControlSchedule s_;
+};
+
+// controls.source: live. The blade angles of the newest pilot input through the aircraft's
+// control travel, about the scenario's controls.trim (after a trim, the trim's controls).
+class LiveControls final : public ControlsModel {
+ public:
+  LiveControls(ControlTravel travel, ControlSample trim)
+      : travel_(travel), trim_(trim), current_(trim) {}
+  bool live() const override { return true; }
+  void set_pilot(const PilotSample& p) override { current_ = blade_angles(travel_, trim_, p); }
+  ControlSample inputs(std::int64_t step, double t) override {
+    ControlSample c = current_;
+    c.step = step;
+    c.t = t;
+    return c;
+  }
+
+ private:
+  ControlTravel travel_;
+  ControlSample trim_, current_;
+};
+
+// controls.source: replay. A recorded run's controls, step by step, exactly as they were flown.
+class ReplayControls final : public ControlsModel {
+ public:
+  ReplayControls(std::vector<ControlSample> rows) : rows_(std::move(rows)) {}
+  ControlSample inputs(std::int64_t step, double /*t*/) override {
+    return rows_.at(static_cast<std::size_t>(step));
+  }
+
+ private:
+  std::vector<ControlSample> rows_;
 };
 
 }  // namespace
@@ -160,6 +196,30 @@ std::unique_ptr<ControlsModel> make_controls_model(const Scenario& s) {
   const YamlFields top(s.root, s.file);
   ControlSchedule sched;
   if (const auto c = top.optional_child("controls")) sched = parse_control_schedule(*c);
+  switch (sched.source) {
+    case ControlSource::kSchedule:
+      break;
+    case ControlSource::kLive:
+      return std::make_unique<LiveControls>(load_control_travel(aircraft_file(s)), sched.trim);
+    case ControlSource::kReplay: {
+      std::vector<ControlSample> rows = read_controls_csv(sched.replay_file);
+      if (static_cast<long long>(rows.size()) < s.n_steps)
+        throw ConfigError(
+            s.file, "controls.replay_file",
+            fmt::format("{} has {} steps, this run {}", sched.replay_file, rows.size(), s.n_steps));
+      // The steps' times must be this run's (same dt): t_k = k dt as every process computes it.
+      for (long long k = 0; k < s.n_steps; ++k) {
+        const double t = static_cast<double>(k) * s.dt_s;
+        if (std::abs(rows[static_cast<std::size_t>(k)].t - t) > 1e-9 * std::max(1.0, t))
+          throw ConfigError(
+              s.file, "controls.replay_file",
+              fmt::format("{} step {} is at t = {} s, this run's at {} s (another "
+                          "run.dt_s?)",
+                          sched.replay_file, k, rows[static_cast<std::size_t>(k)].t, t));
+      }
+      return std::make_unique<ReplayControls>(std::move(rows));
+    }
+  }
   return std::make_unique<ScheduledControls>(std::move(sched));
 }
 

@@ -91,6 +91,10 @@ int main(int argc, char** argv) {
   r.run_id = "in-process";
   try {
     Scenario s = load_scenario_file(scenario_file);
+    if (s.controls_source == ControlSource::kLive)
+      throw ConfigError(s.file, "controls.source",
+                        "live needs a pilot on the DDS domain: fly it distributed (deploy/run.sh); "
+                        "heliflex-sim takes schedule or replay (a live run's controls.csv)");
     if (!sweep.empty()) return run_trim_sweep(s, sweep, out_dir);
     report_atmosphere(s, r.extra);
     std::optional<TrimSolution> trim;

@@ -64,6 +64,7 @@ struct Session {
   Reader<heliflex::RotorLoads, heliflex::RotorLoadsPubSubType> loads_r;
   std::optional<Writer<heliflex::ControlInputs, heliflex::ControlInputsPubSubType>> w;
   std::string writer_refusal;
+  std::optional<Writer<heliflex::PilotInput, heliflex::PilotInputPubSubType>> pilot_w;
 };
 
 }  // namespace
@@ -92,6 +93,11 @@ int main(int argc, char** argv) {
                  "write ControlInputs: none, valid (this run, plausible values), foreign-run, "
                  "bad-step (steps outside the run), nan (this run, non-finite values)")
       ->check(CLI::IsMember({"none", "valid", "foreign-run", "bad-step", "nan"}));
+  std::string inject_pilot = "none";
+  app.add_option("--inject-pilot", inject_pilot,
+                 "write PilotInput: none, or bad (alternately a non-finite collective and a "
+                 "lateral stick of 1.5, outside its travel)")
+      ->check(CLI::IsMember({"none", "bad"}));
   CLI11_PARSE(app, argc, argv);
   setup_logging("probe", cli.log_level);
   install_signal_handlers();
@@ -103,6 +109,10 @@ int main(int argc, char** argv) {
   try {
     auto session = std::make_unique<Session>(cli.dds, inject != "none");
     out["participant"] = "ok";
+    if (inject_pilot != "none")
+      session->pilot_w.emplace(session->node, topic::kPilotInput, QosClass::kPilot);
+    long long pilot_written = 0;
+    heliflex::PilotInput pilot_msg;
     if (inject != "none") {
       out["writer"] = session->w ? "ok" : "refused";
       if (!session->w) out["writer_reason"] = session->writer_refusal;
@@ -170,8 +180,20 @@ int main(int argc, char** argv) {
         if (s.w->write(ci)) ++written;
         ++i;
       }
+      if (s.pilot_w && s.pilot_w->matched() > 0) {
+        heliflex::PilotSample p;
+        p.sequence = static_cast<std::uint64_t>(pilot_written + 1);
+        p.collective = 0.5;
+        if (pilot_written % 2 == 0)
+          p.collective = std::numeric_limits<double>::quiet_NaN();
+        else
+          p.lateral = 1.5;
+        to_idl(p, "probe", pilot_msg);
+        if (s.pilot_w->write(pilot_msg)) ++pilot_written;
+      }
       std::this_thread::sleep_for(std::chrono::milliseconds(2));
     }
+    out["pilot_written"] = pilot_written;
     out["run_id"] = run_id;
     out["read"] = {{"RunConfig", n_config},
                    {"ControlInputs", n_controls},

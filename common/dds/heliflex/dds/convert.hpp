@@ -14,6 +14,8 @@ namespace heliflex::dds {
 
 void to_idl(const ControlSample& c, const std::string& run_id, heliflex::ControlInputs& m);
 void from_idl(const heliflex::ControlInputs& m, ControlSample& c);
+void to_idl(const PilotSample& p, const std::string& source, heliflex::PilotInput& m);
+void from_idl(const heliflex::PilotInput& m, PilotSample& p);
 void to_idl(const AirframeSample& a, const std::string& run_id, heliflex::AirframeState& m);
 void from_idl(const heliflex::AirframeState& m, AirframeSample& a);
 void to_idl(const RotorLoadsSample& l, const std::string& run_id, heliflex::RotorLoads& m);

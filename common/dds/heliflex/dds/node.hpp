@@ -40,6 +40,7 @@ inline constexpr const char* kTrimEvaluation = "heliflex/TrimEvaluation";
 inline constexpr const char* kTrimResult = "heliflex/TrimResult";
 inline constexpr const char* kRunSummary = "heliflex/RunSummary";
 inline constexpr const char* kStepInputRequest = "heliflex/StepInputRequest";
+inline constexpr const char* kPilotInput = "heliflex/PilotInput";
 // Repair twins of the step inputs: same type, reliable, written only on request.
 inline constexpr const char* kRepairControlInputs = "heliflex/repair/ControlInputs";
 inline constexpr const char* kRepairAirframeState = "heliflex/repair/AirframeState";
@@ -52,7 +53,8 @@ enum class QosClass {
   kGrant,  // RELIABLE, VOLATILE, KEEP_LAST 4: step grants
   kData,   // RELIABLE, VOLATILE, KEEP_LAST 1024: lockstep data (writers never block)
   kTrim,   // RELIABLE, VOLATILE, KEEP_LAST 16: trim requests and evaluations
-  kRepair  // RELIABLE, VOLATILE, KEEP_LAST 16: step-input re-requests and their answers
+  kRepair,  // RELIABLE, VOLATILE, KEEP_LAST 16: step-input re-requests and their answers
+  kPilot    // RELIABLE, VOLATILE, KEEP_LAST 1: the pilot's newest controls (not stepped)
 };
 
 struct DdsOptions {

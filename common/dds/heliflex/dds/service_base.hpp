@@ -84,6 +84,8 @@ class StatusPublisher {
   // A step done in compute_us of model time (the heartbeat carries the run's mean so far).
   void set_step(long long step, double t, double compute_us);
   void set_lag(double lag_ms);  // supervisor, paced runs: lateness of the last step (ms)
+  // A note in ServiceStatus.message while the state is not an error (the heartbeat carries it).
+  void set_note(const std::string& note);
   const std::string& instance() const { return instance_; }
   // Waits at most timeout_s until every reader has the last status (before a quick exit).
   bool flush(double timeout_s) { return writer_.wait_acked(timeout_s); }

@@ -1,0 +1,46 @@
+// From the pilot's controls to blade angles: the aircraft's control travel (the `controls`
+// section of the aircraft file) and the checks a PilotInput sample must pass. Pure functions;
+// used by the live controls model (controls.source: live) and by heliflex-stick's tests.
+#pragma once
+
+#include <string>
+
+#include "heliflex/messages.hpp"
+
+namespace heliflex {
+
+// One control: the blade angle at each end of its travel (rad), linear between.
+struct ControlAxis {
+  double at_min = 0;  // collective at 0, the others at -1
+  double at_max = 0;  // at 1
+};
+
+// The aircraft file's `controls` section:
+//   controls:
+//     centre: trim | absolute
+//     collective_deg:   {at_min: .., at_max: ..}   # theta0 at lever down (0) and up (1)
+//     longitudinal_deg: {at_min: .., at_max: ..}   # theta1s at stick full aft (-1), forward (1)
+//     lateral_deg:      {at_min: .., at_max: ..}   # theta1c at stick full left (-1), right (1)
+//     pedals_deg:       {at_min: .., at_max: ..}   # theta0tr at left pedal (-1), right (1)
+// centre trim: the travel's centre (collective 0.5, the others 0) gives the trim (or the
+// scenario's controls.trim) and the travel moves the angles by the same amounts about it;
+// absolute: the angles are the travel's own.
+struct ControlTravel {
+  bool centre_on_trim = true;
+  ControlAxis collective, longitudinal, lateral, pedals;
+};
+
+// Reads the section; ConfigError naming the file, key and range. A file without the section is
+// refused naming it (live controls need it).
+ControlTravel load_control_travel(const std::string& aircraft_file);
+
+// "" if every value of `p` is finite and inside its travel (collective [0, 1], the others
+// [-1, 1]), else what is wrong, e.g. "lateral 1.5 outside [-1, 1]". Never clamped.
+std::string pilot_sample_problem(const PilotSample& p);
+
+// The blade angles for stick positions `p` (checked with pilot_sample_problem first) about
+// `trim` (theta0, theta1s, theta1c, theta0tr; aux and step/t are taken from trim).
+ControlSample blade_angles(const ControlTravel& travel, const ControlSample& trim,
+                           const PilotSample& p);
+
+}  // namespace heliflex

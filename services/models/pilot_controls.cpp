@@ -1,0 +1,80 @@
+#include "heliflex/pilot_controls.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "heliflex/errors.hpp"
+#include "heliflex/yaml_fields.hpp"
+
+namespace heliflex {
+namespace {
+
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+ControlAxis read_axis(const YamlFields& c, const char* key, double lo_deg, double hi_deg) {
+  const YamlFields a = c.child(key);
+  a.only_keys({"at_min", "at_max"});
+  ControlAxis x{a.number("at_min", lo_deg, hi_deg) * kDeg,
+                a.number("at_max", lo_deg, hi_deg) * kDeg};
+  if (x.at_min == x.at_max)
+    throw ConfigError(c.file(), c.path(key), "at_min and at_max must differ (no travel)");
+  return x;
+}
+
+// The angle at position x of a travel from lo to hi.
+double along(const ControlAxis& a, double x, double lo, double hi) {
+  return a.at_min + (a.at_max - a.at_min) * (x - lo) / (hi - lo);
+}
+
+}  // namespace
+
+ControlTravel load_control_travel(const std::string& aircraft_file) {
+  const YamlFields top(load_yaml_file(aircraft_file), aircraft_file);
+  if (!top.has("controls"))
+    throw ConfigError(aircraft_file, "controls",
+                      "missing: live controls need the aircraft's control travel (centre, "
+                      "collective_deg, longitudinal_deg, lateral_deg, pedals_deg)");
+  const YamlFields c = top.child("controls");
+  c.only_keys({"centre", "collective_deg", "longitudinal_deg", "lateral_deg", "pedals_deg"});
+  ControlTravel t;
+  // The ranges are those of controls.trim in a scenario.
+  t.centre_on_trim = c.choice("centre", {"trim", "absolute"}) == "trim";
+  t.collective = read_axis(c, "collective_deg", -10, 30);
+  t.longitudinal = read_axis(c, "longitudinal_deg", -20, 20);
+  t.lateral = read_axis(c, "lateral_deg", -20, 20);
+  t.pedals = read_axis(c, "pedals_deg", -30, 30);
+  return t;
+}
+
+std::string pilot_sample_problem(const PilotSample& p) {
+  auto out_of = [](const char* name, double v, double lo, double hi) -> std::string {
+    if (std::isfinite(v) && v >= lo && v <= hi) return "";
+    return fmt::format("{} {} outside [{}, {}]", name, v, lo, hi);
+  };
+  for (const std::string& s :
+       {out_of("collective", p.collective, 0, 1), out_of("longitudinal", p.longitudinal, -1, 1),
+        out_of("lateral", p.lateral, -1, 1), out_of("pedals", p.pedals, -1, 1)})
+    if (!s.empty()) return s;
+  return "";
+}
+
+ControlSample blade_angles(const ControlTravel& t, const ControlSample& trim,
+                           const PilotSample& p) {
+  ControlSample c = trim;
+  if (t.centre_on_trim) {
+    c.theta0 += along(t.collective, p.collective, 0, 1) - along(t.collective, 0.5, 0, 1);
+    c.theta1s += along(t.longitudinal, p.longitudinal, -1, 1) - along(t.longitudinal, 0, -1, 1);
+    c.theta1c += along(t.lateral, p.lateral, -1, 1) - along(t.lateral, 0, -1, 1);
+    c.theta0tr += along(t.pedals, p.pedals, -1, 1) - along(t.pedals, 0, -1, 1);
+  } else {
+    c.theta0 = along(t.collective, p.collective, 0, 1);
+    c.theta1s = along(t.longitudinal, p.longitudinal, -1, 1);
+    c.theta1c = along(t.lateral, p.lateral, -1, 1);
+    c.theta0tr = along(t.pedals, p.pedals, -1, 1);
+  }
+  return c;
+}
+
+}  // namespace heliflex
