@@ -28,7 +28,7 @@ double input_shape_value(InputShape shape, double t, double start, double w) {
 }
 
 ControlSchedule parse_control_schedule(const YamlFields& c) {
-  c.only_keys({"source", "trim", "inputs", "stale_input_s", "replay_file"});
+  c.only_keys({"source", "trim", "inputs", "stale_input_s", "replay_file", "scas"});
   ControlSchedule s;
   constexpr double kDeg = std::numbers::pi / 180.0;
   const std::string source = c.choice("source", {"schedule", "live", "replay"}, "schedule");
@@ -43,6 +43,10 @@ ControlSchedule parse_control_schedule(const YamlFields& c) {
   if (s.source == ControlSource::kLive) s.stale_input_s = c.number("stale_input_s", 0.01, 60, 0.5);
   if (c.has("replay_file") && s.source != ControlSource::kReplay)
     throw ConfigError(c.file(), c.path("replay_file"), "only with source: replay");
+  s.scas = c.boolean("scas", false);
+  if (s.scas && s.source == ControlSource::kReplay)
+    throw ConfigError(c.file(), c.path("scas"),
+                      "not with source: replay (the recorded controls have the SCAS in them)");
   if (s.source == ControlSource::kReplay) {
     s.replay_file = c.text("replay_file");
     if (s.replay_file.empty())

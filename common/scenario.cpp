@@ -97,7 +97,13 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& name) {
         d->number("trim_evaluation_s", 0.5, 3600, s.deadlines.trim_evaluation_s);
   }
   if (const auto c = top.optional_child("controls")) {
-    s.controls_source = parse_control_schedule(*c).source;
+    const ControlSchedule cs = parse_control_schedule(*c);
+    s.controls_source = cs.source;
+    s.scas = cs.scas;
+    if (s.scas && s.system != "bo105")
+      throw ConfigError(name, "controls.scas",
+                        "needs an aircraft's SCAS gains (system bo105); allowed for " + s.system +
+                            ": false");
     if (s.controls_source == ControlSource::kLive) {
       if (s.pacing.mode == PacingMode::kAsFastAsPossible)
         throw ConfigError(name, "controls.source",

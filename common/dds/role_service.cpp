@@ -230,6 +230,14 @@ class RoleLoop {
                     .stale_input_s;
             status_.set_note(kNoPilotYet);
           }
+          if (controls_->needs_airframe()) {
+            // SCAS: the controls of step k wait for the airframe state of step k, and ask
+            // for it again when it is lost, like the rotor.
+            airframe_in_.emplace(node_, topic::kAirframeState, topic::kRepairAirframeState);
+            ws_.attach_condition(airframe_in_->reader.condition());
+            ws_.attach_condition(airframe_in_->repair.condition());
+            request_w_.emplace(node_, topic::kStepInputRequest, QosClass::kRepair);
+          }
           break;
         case Role::kRotor:
           rotor_ = make_rotor_model(scenario_);
@@ -307,6 +315,7 @@ class RoleLoop {
   // 3"; "" when every one is matched.
   std::string unmatched_endpoints() const {
     const int m = config_.monitors_required();
+    const bool scas = scenario_.scas;
     std::string out;
     auto need = [&out](const char* what, int matched, int needed) {
       append_unmatched(out, what, matched, needed);
@@ -323,14 +332,18 @@ class RoleLoop {
         need("TrimEvaluation reader", trim_eval_r_->matched(), 2);
       }
     }
-    // Re-requests: each of rotor and airframe writes them (and reads its own), controls and
-    // the other service read them; the repair twins match their one consumer or two.
+    // Re-requests: each of rotor and airframe (and the controls with SCAS) writes them and
+    // reads its own, the others read them; the repair twins match their one consumer or two.
     need("StepInputRequest reader", request_r_->matched(), 2);
     if (request_w_) need("StepInputRequest writer", request_w_->matched(), 3);
     switch (role_) {
       case Role::kControls:
         need("ControlInputs writer", controls_out_->writer.matched(), 2 + m);
         need("repair ControlInputs writer", controls_out_->repair.matched(), 2);
+        if (airframe_in_) {
+          need("AirframeState reader", airframe_in_->reader.matched(), 1);
+          need("repair AirframeState reader", airframe_in_->repair.matched(), 1);
+        }
         break;
       case Role::kRotor:
         need("RotorLoads writer", loads_out_->writer.matched(), 1 + m);
@@ -343,8 +356,9 @@ class RoleLoop {
         need("repair AirframeState reader", airframe_in_->repair.matched(), 1);
         break;
       case Role::kAirframe:
-        need("AirframeState writer", airframe_out_->writer.matched(), 2 + m);
-        need("repair AirframeState writer", airframe_out_->repair.matched(), 1);
+        // Rotor, supervisor and monitors read the airframe state; with SCAS the controls too.
+        need("AirframeState writer", airframe_out_->writer.matched(), 2 + m + (scas ? 1 : 0));
+        need("repair AirframeState writer", airframe_out_->repair.matched(), scas ? 2 : 1);
         need("ControlInputs reader", controls_in_->reader.matched(), 1);
         need("repair ControlInputs reader", controls_in_->repair.matched(), 1);
         need("RotorLoads reader", loads_in_->reader.matched(), 1);
@@ -459,6 +473,11 @@ class RoleLoop {
       if (role_ == Role::kControls) {
         // Paced: step k is released at its wall-clock slot (behind it: at once, catching up).
         if (paced_ && t_start < slot_start(k)) break;
+        if (airframe_in_) {  // SCAS: rate feedback from the airframe state of this step
+          const AirframeSample* a = airframe_in_->ring.get(k);
+          if (!a) break;
+          controls_->set_airframe(*a);
+        }
         if (pilot_r_) take_pilot_input(t_start);
         controls_out_->write(controls_->inputs(k, t), run_id_);
       } else if (role_ == Role::kRotor) {
@@ -529,7 +548,8 @@ class RoleLoop {
   static constexpr const char* kPilotStale = "pilot input stale: holding the last";
 
   std::string missing_input() const {
-    if (role_ == Role::kControls) return "";
+    if (role_ == Role::kControls)
+      return airframe_in_ && !airframe_in_->ring.get(next_k_) ? "airframe state " : "";
     std::string what;
     if (!controls_in_->ring.get(next_k_)) what += "controls ";
     if (role_ == Role::kRotor && !airframe_in_->ring.get(next_k_)) what += "airframe state ";
@@ -541,16 +561,8 @@ class RoleLoop {
   // may sleep before it should look again.
   std::chrono::microseconds request_missing() {
     const std::chrono::microseconds idle = std::chrono::milliseconds(50);
-    if (role_ == Role::kControls) {
-      if (!paced_ || next_k_ > grant_until_ || next_k_ >= n_steps_) return idle;
-      return std::chrono::duration_cast<std::chrono::microseconds>(slot_start(next_k_) -
-                                                                   SteadyClock::now());
-    }
     if (next_k_ > grant_until_ || next_k_ >= n_steps_ || grant_until_ < 0) return idle;
     const auto now = SteadyClock::now();
-    const bool have_controls = controls_in_->ring.get(next_k_) != nullptr;
-    const bool have_other = role_ == Role::kRotor ? airframe_in_->ring.get(next_k_) != nullptr
-                                                  : loads_in_->ring.get(next_k_) != nullptr;
     std::chrono::microseconds sleep = idle;
     auto check = [&](auto& port, bool have, bool others_present, SteadyClock::time_point due) {
       if (have) return;
@@ -575,6 +587,20 @@ class RoleLoop {
       }
       sleep = std::min(sleep, std::chrono::duration_cast<std::chrono::microseconds>(kRepairAfter));
     };
+    if (role_ == Role::kControls) {
+      // Paced: the next step is released at its slot. With SCAS the airframe state of the step
+      // is an input too, due from then on.
+      const bool slot_come = !paced_ || now >= slot_start(next_k_);
+      if (paced_ && !slot_come)
+        sleep = std::chrono::duration_cast<std::chrono::microseconds>(slot_start(next_k_) - now);
+      if (airframe_in_)
+        check(*airframe_in_, airframe_in_->ring.get(next_k_) != nullptr, slot_come,
+              paced_ ? slot_start(next_k_) : SteadyClock::time_point{});
+      return sleep;
+    }
+    const bool have_controls = controls_in_->ring.get(next_k_) != nullptr;
+    const bool have_other = role_ == Role::kRotor ? airframe_in_->ring.get(next_k_) != nullptr
+                                                  : loads_in_->ring.get(next_k_) != nullptr;
     // Controls in a paced run are due at their slot, not before.
     check(*controls_in_, have_controls, have_other,
           paced_ ? slot_start(next_k_) : SteadyClock::time_point{});
@@ -977,7 +1003,7 @@ int run_role_service(Role role, int argc, char** argv) {
   app.add_option("--fault-drop-input", drop_specs,
                  "test hook: discard the step input TOPIC@STEP on arrival as if the best-effort "
                  "path had lost it (TOPIC: ControlInputs, AirframeState or RotorLoads, one this "
-                 "service reads); repeatable")
+                 "service reads; the controls read AirframeState with controls.scas); repeatable")
       ->type_name("TOPIC@STEP");
   int realtime_priority = 0;
   add_realtime_option(app, realtime_priority);
@@ -994,7 +1020,7 @@ int run_role_service(Role role, int argc, char** argv) {
     const auto at = spec.find('@');
     const std::string t = spec.substr(0, at);
     const bool reads = (t == "ControlInputs" && role != Role::kControls) ||
-                       (t == "AirframeState" && role == Role::kRotor) ||
+                       (t == "AirframeState" && role != Role::kAirframe) ||
                        (t == "RotorLoads" && role == Role::kAirframe);
     long long step = -1;
     if (at != std::string::npos) {
@@ -1013,7 +1039,7 @@ int run_role_service(Role role, int argc, char** argv) {
           spec, name,
           role == Role::kRotor      ? "ControlInputs, AirframeState"
           : role == Role::kAirframe ? "ControlInputs, RotorLoads"
-                                    : "none");
+                                    : "AirframeState, with controls.scas");
       return exit_code::kConfig;
     }
     drops.drops.emplace_back(t, step);

@@ -28,6 +28,9 @@ struct ControlSchedule {
   ControlSource source = ControlSource::kSchedule;
   double stale_input_s = 0.5;  // live: no PilotInput for this long = stale, the last is held (s)
   std::string replay_file;     // replay: a run folder's controls.csv, as given (this host's path)
+  // Rate-damping SCAS (gains in the aircraft file) engaged at the start; a live pilot's
+  // scas_on button engages and disengages it. Not with replay (the recording has it in).
+  bool scas = false;
 };
 
 // Shape value in [-1, 1] at time t for an input starting at start_s with unit width w.
@@ -35,7 +38,8 @@ double input_shape_value(InputShape shape, double t, double start_s, double widt
 
 // Reads the `controls` section: {source: schedule | live | replay, trim: {theta0_deg,
 // theta1s_deg, theta1c_deg, theta0tr_deg, aux0..aux3}, inputs: [{control, shape, start_s,
-// width_s, amplitude_deg | amplitude}] (schedule), stale_input_s (live), replay_file (replay)}.
+// width_s, amplitude_deg | amplitude}] (schedule), stale_input_s (live), replay_file (replay),
+// scas (schedule, live)}.
 // Reads no file (the replay file is read by the controls model).
 ControlSchedule parse_control_schedule(const YamlFields& controls);
 

@@ -1,6 +1,7 @@
 // The three stepped roles of a run and their data dependencies (DESIGN.md section 3):
 //
 //   controls(k)  = Controls.inputs(k, t_k)                      no inputs from other models
+//                  (with controls.scas: and airframe(k), for rate feedback)
 //   loads(k)     = Rotor.step(controls(k), airframe(k))         then rotor states -> t_k+1
 //   airframe(k+1)= Airframe.step(controls(k), loads(k))         RK4 with loads(k) held
 //
@@ -26,6 +27,10 @@ class ControlsModel {
   // held; the scenario's controls.trim before the first).
   virtual bool live() const { return false; }
   virtual void set_pilot(const PilotSample& /*p*/) {}
+  // Controls with feedback (controls.scas) take the airframe state of step k before their
+  // inputs for step k: in process and over DDS alike (the controls then wait for it).
+  virtual bool needs_airframe() const { return false; }
+  virtual void set_airframe(const AirframeSample& /*state*/) {}
 };
 
 class RotorModel {

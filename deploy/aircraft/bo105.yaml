@@ -64,3 +64,10 @@ controls:
   longitudinal_deg: {at_min: 10.0, at_max: -10.0} # theta1s, stick aft .. forward
   lateral_deg: {at_min: 7.0, at_max: -7.0}        # theta1c, stick left .. right
   pedals_deg: {at_min: 20.0, at_max: -8.0}        # theta0tr, left pedal .. right pedal
+  # Rate-damping SCAS (controls.scas in a scenario). ASSUMED gains and authorities, not the
+  # Bo 105's (which has none in its basic form): enough to damp the pitch and roll responses
+  # noticeably at this rotor's stiffness, within about 20 % of the cyclic travel.
+  scas:
+    pitch: {gain_deg_per_deg_s: 0.15, authority_deg: 2.0}
+    roll: {gain_deg_per_deg_s: 0.05, authority_deg: 1.5}
+    yaw: {gain_deg_per_deg_s: 0.2, authority_deg: 4.0}

@@ -183,8 +183,9 @@ identity airframe
 permissions airframe "ServiceStatus AirframeState TrimEvaluation StepInputRequest repair/AirframeState" \
   "RunConfig ServiceStatus StepGrant ControlInputs RotorLoads TrimPoint TrimEvaluation TrimResult StepInputRequest repair/ControlInputs repair/RotorLoads"
 identity controls
-permissions controls "ServiceStatus ControlInputs repair/ControlInputs" \
-  "RunConfig ServiceStatus StepGrant TrimResult StepInputRequest PilotInput"
+# PilotInput: live controls; AirframeState and StepInputRequest out: the SCAS's rate feedback.
+permissions controls "ServiceStatus ControlInputs repair/ControlInputs StepInputRequest" \
+  "RunConfig ServiceStatus StepGrant TrimResult StepInputRequest PilotInput AirframeState repair/AirframeState"
 # The pilot (heliflex-stick, a cockpit): writes PilotInput and nothing else of the run.
 identity pilot
 permissions pilot "PilotInput" "ServiceStatus"

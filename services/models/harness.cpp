@@ -29,6 +29,7 @@ HarnessResult run_in_process(const Scenario& s, CsvRecorder* rec, ControlsModel&
     // Simulated time from the step index, never accumulated, so that every process agrees.
     const double t = t0 + static_cast<double>(k) * s.dt_s;
     const auto ts = clock::now();
+    if (controls->needs_airframe()) controls->set_airframe(af);
     const ControlSample c = controls->inputs(k, t);
     rotor->step(c, af, k, t, s.dt_s, out);
     af = airframe->step(c, out.loads, k, t, s.dt_s);

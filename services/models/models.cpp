@@ -62,6 +62,32 @@ class ReplayControls final : public ControlsModel {
   std::vector<ControlSample> rows_;
 };
 
+// controls.scas: rate damping on top of the schedule or the pilot, from the airframe state of
+// the same step. Engaged as the scenario says, then as a live pilot's scas_on button says.
+class ScasControls final : public ControlsModel {
+ public:
+  ScasControls(std::unique_ptr<ControlsModel> inner, ScasParams p)
+      : inner_(std::move(inner)), p_(p) {}
+  bool live() const override { return inner_->live(); }
+  void set_pilot(const PilotSample& p) override {
+    engaged_ = p.scas_on;
+    inner_->set_pilot(p);
+  }
+  bool needs_airframe() const override { return true; }
+  void set_airframe(const AirframeSample& a) override { rates_ = a.rates; }
+  ControlSample inputs(std::int64_t step, double t) override {
+    ControlSample c = inner_->inputs(step, t);
+    if (engaged_) add_scas(p_, rates_, c);
+    return c;
+  }
+
+ private:
+  std::unique_ptr<ControlsModel> inner_;
+  ScasParams p_;
+  bool engaged_ = true;
+  Vec3 rates_{};
+};
+
 }  // namespace
 
 // The aircraft file named in the scenario: as given if it exists, else in HELIFLEX_DATA_DIR,
@@ -192,7 +218,18 @@ airframe::AirframeParams airframe_params(const Scenario& s) {
   return p;
 }
 
+namespace {
+std::unique_ptr<ControlsModel> make_open_loop_controls(const Scenario& s);
+}
+
 std::unique_ptr<ControlsModel> make_controls_model(const Scenario& s) {
+  auto c = make_open_loop_controls(s);
+  if (!s.scas) return c;
+  return std::make_unique<ScasControls>(std::move(c), load_scas(aircraft_file(s)));
+}
+
+namespace {
+std::unique_ptr<ControlsModel> make_open_loop_controls(const Scenario& s) {
   const YamlFields top(s.root, s.file);
   ControlSchedule sched;
   if (const auto c = top.optional_child("controls")) sched = parse_control_schedule(*c);
@@ -222,6 +259,7 @@ std::unique_ptr<ControlsModel> make_controls_model(const Scenario& s) {
   }
   return std::make_unique<ScheduledControls>(std::move(sched));
 }
+}  // namespace
 
 std::unique_ptr<RotorModel> make_rotor_model(const Scenario& s) {
   if (s.system == "verification_two_mass") return make_two_mass_rotor(parse_two_mass(s));

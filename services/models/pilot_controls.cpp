@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -37,7 +38,7 @@ ControlTravel load_control_travel(const std::string& aircraft_file) {
                       "missing: live controls need the aircraft's control travel (centre, "
                       "collective_deg, longitudinal_deg, lateral_deg, pedals_deg)");
   const YamlFields c = top.child("controls");
-  c.only_keys({"centre", "collective_deg", "longitudinal_deg", "lateral_deg", "pedals_deg"});
+  c.only_keys({"centre", "collective_deg", "longitudinal_deg", "lateral_deg", "pedals_deg", "scas"});
   ControlTravel t;
   // The ranges are those of controls.trim in a scenario.
   t.centre_on_trim = c.choice("centre", {"trim", "absolute"}) == "trim";
@@ -46,6 +47,30 @@ ControlTravel load_control_travel(const std::string& aircraft_file) {
   t.lateral = read_axis(c, "lateral_deg", -20, 20);
   t.pedals = read_axis(c, "pedals_deg", -30, 30);
   return t;
+}
+
+void add_scas(const ScasParams& s, const Vec3& rates, ControlSample& c) {
+  auto limit = [](const ScasAxis& a, double v) { return std::clamp(v, -a.authority, a.authority); };
+  c.theta1s += limit(s.pitch, -s.pitch.gain_s * rates[1]);
+  c.theta1c += limit(s.roll, s.roll.gain_s * rates[0]);
+  c.theta0tr += limit(s.yaw, s.yaw.gain_s * rates[2]);
+}
+
+ScasParams load_scas(const std::string& aircraft_file) {
+  const YamlFields top(load_yaml_file(aircraft_file), aircraft_file);
+  const auto c = top.optional_child("controls");
+  if (!c || !c->has("scas"))
+    throw ConfigError(aircraft_file, "controls.scas",
+                      "missing: controls.scas in a scenario needs the aircraft's SCAS gains "
+                      "(pitch, roll, yaw: gain_deg_per_deg_s, authority_deg)");
+  const YamlFields f = c->child("scas");
+  f.only_keys({"pitch", "roll", "yaw"});
+  auto axis = [&f](const char* key) {
+    const YamlFields a = f.child(key);
+    a.only_keys({"gain_deg_per_deg_s", "authority_deg"});
+    return ScasAxis{a.number("gain_deg_per_deg_s", 0, 2), a.number("authority_deg", 0, 10) * kDeg};
+  };
+  return ScasParams{axis("pitch"), axis("roll"), axis("yaw")};
 }
 
 std::string pilot_sample_problem(const PilotSample& p) {

@@ -41,18 +41,22 @@ class Pilot : public RunFixture {
   }
 };
 
-// A live run flown by the scripted pilot (a stick ramp over the run), then replayed from its
-// controls.csv: in process and distributed, every recording is byte-identical to the live one.
+// A live run flown by the scripted pilot (a stick ramp over the run, the SCAS switched on by its
+// button), then replayed from its controls.csv: in process and distributed, every recording is
+// byte-identical to the live one.
 TEST_F(Pilot, LiveRunFlownByScriptReplaysByteIdentical) {
   init(188);
   const auto sc = write_scenario(
-      "live.yaml",
-      scenario("{source: live, stale_input_s: 5, trim: {theta0_deg: 7.5, theta0tr_deg: 8}}",
-               kHalfRealTime));
-  const auto script = write_scenario("pilot.csv",
-                                     "t_s,collective,longitudinal,lateral,pedals\n"
-                                     "0,0.5,0,0,0\n"
-                                     "6,0.6,0.3,-0.4,0.2\n");
+      "live.yaml", scenario("{source: live, stale_input_s: 5, scas: true, trim: {theta0_deg: 7.5, "
+                            "theta0tr_deg: 8}}",
+                            kHalfRealTime));
+  // A ramp of every control, the SCAS engaged by the pilot's button for part of it.
+  const auto script =
+      write_scenario("pilot.csv",
+                     "t_s,collective,longitudinal,lateral,pedals,trim_release,scas_on\n"
+                     "0,0.5,0,0,0,0,0\n"
+                     "1.5,0.53,0.08,-0.1,0.05,0,1\n"
+                     "6,0.6,0.3,-0.4,0.2,0,1\n");
   auto pilot = stick({"--script", script.string(), "--source", "test-pilot", "--duration-s", "20",
                       "--wait-reader-s", "20"});
   FullRun r = start_all(sc, dir_ / "live");
@@ -123,6 +127,34 @@ TEST_F(Pilot, MissingBadAndStaleInputIsHeldAndCounted) {
   ASSERT_EQ(held.size(), 500u);
   EXPECT_EQ(std::set<std::string>(held.begin(), held.end()).size(), 1u);
   EXPECT_NE(held.front(), theta0.front()) << "the pilot's last collective was not held";
+}
+
+// The SCAS closes a loop through the airframe state of the same step: distributed (the
+// controls wait for it, and recover one lost on the way) and in process alike, byte for byte.
+TEST_F(Pilot, ScasRunDistributedEqualsInProcess) {
+  init(191);
+  const auto sc = write_scenario(
+      "scas.yaml",
+      "system: bo105\naircraft: bo105.yaml\n"
+      "flight: {speed_kt: 0, altitude_m: 100}\n"
+      "fidelity: {modes_per_dof: 3, elements: 12, modal_damping: 0.02}\n"
+      "run: {dt_s: 0.002, duration_s: 0.4}\n"
+      "controls:\n  scas: true\n  trim: {theta0_deg: 7.5, theta0tr_deg: 8}\n"
+      "  inputs: [{control: theta1s, shape: pulse, start_s: 0.1, width_s: 0.1, amplitude_deg: "
+      "-1}]\n");
+  FullRun r =
+      start_all(sc, dir_ / "run", true, {{"controls", {"--fault-drop-input", "AirframeState@60"}}});
+  expect_all_exit(r, 0);
+  EXPECT_NE(log("controls").find("step input recovered by re-request: step 60"), std::string::npos);
+  run_sim(sc, "sim");
+  for (const char* f : kRecordedTopics) {
+    EXPECT_GE(count_lines(dir_ / "sim" / f), 201u) << f;
+    EXPECT_EQ(read_file(dir_ / "run" / f), read_file(dir_ / "sim" / f)) << f;
+  }
+  // The feedback acted: the longitudinal cyclic differs from the open-loop schedule (trim 0,
+  // the pulse -1 deg) once the aircraft moves.
+  const auto theta1s = column(dir_ / "sim" / "controls.csv", 3);
+  EXPECT_GT(std::set<std::string>(theta1s.begin(), theta1s.end()).size(), 100u);
 }
 
 // heliflex-stick refuses bad command lines and scripts by name, and gives up without a reader.

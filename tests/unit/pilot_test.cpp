@@ -8,7 +8,9 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <map>
 #include <numbers>
+#include <sstream>
 
 #include "heliflex/control_schedule.hpp"
 #include "heliflex/errors.hpp"
@@ -18,6 +20,8 @@
 #include "heliflex/scenario.hpp"
 #include "heliflex/stick.hpp"
 #include "heliflex/stick_device.hpp"
+#include "heliflex/harness.hpp"
+#include "heliflex/trim.hpp"
 
 namespace heliflex {
 namespace {
@@ -347,6 +351,71 @@ TEST(StickMapping, InversionDeadBandExpoAndTheScasToggle) {
   EXPECT_THROW(
       stick::load_mapping(write(temp_dir("map") / "m.yaml", "collective: {axis: 1, expo: 2}\n")),
       ConfigError);
+}
+
+TEST(Scas, IncrementsOpposeTheRatesWithinTheirAuthority) {
+  const ScasParams p = load_scas(kBo105);
+  ControlSample c = trim_controls();
+  add_scas(p, {0.01, 0.02, -0.01}, c);  // rad/s: rolling and pitching up, yawing left
+  EXPECT_NEAR(c.theta1s - trim_controls().theta1s, -0.15 * 0.02, 1e-15);   // forward cyclic
+  EXPECT_NEAR(c.theta1c - trim_controls().theta1c, 0.05 * 0.01, 1e-15);    // left cyclic
+  EXPECT_NEAR(c.theta0tr - trim_controls().theta0tr, -0.2 * 0.01, 1e-15);  // right pedal
+  ControlSample big = trim_controls();
+  add_scas(p, {10, 10, 10}, big);  // far past the authority
+  EXPECT_NEAR(big.theta1s - trim_controls().theta1s, -2 * kDeg, 1e-15);
+  EXPECT_NEAR(big.theta1c - trim_controls().theta1c, 1.5 * kDeg, 1e-15);
+  EXPECT_NEAR(big.theta0tr - trim_controls().theta0tr, 4 * kDeg, 1e-15);
+}
+
+// Our own model's behaviour (a regression test, no outside reference): the Bo 105 trimmed at
+// 80 kt after a 0.5 s forward-cyclic pulse of 1 deg. Without augmentation the pitch rate keeps
+// growing (the unaugmented aircraft is unstable in pitch at this speed, as the derivatives in
+// report.json say); with the rate-damping SCAS it is back near zero within about 1 s.
+TEST(Scas, RateDampingHoldsThePitchAt80ktAfterAPulse) {
+  std::map<bool, std::vector<double>> q;
+  for (const bool scas : {false, true}) {
+    const Scenario s0 = parse_scenario(
+        "system: bo105\naircraft: " + kBo105 +
+            "\nflight: {speed_kt: 80, altitude_m: 500}\n"
+            "fidelity: {modes_per_dof: 3, elements: 12, inflow_states: uniform, modal_damping: "
+            "0.02}\ntrim: {type: free_flight}\nrun: {dt_s: 0.002, duration_s: 4.0}\n"
+            "controls:\n  scas: " +
+            std::string(scas ? "true" : "false") +
+            "\n  inputs:\n    - {control: theta1s, shape: pulse, start_s: 0.5, width_s: 0.5, "
+            "amplitude_deg: -1.0}\n",
+        "scas.yaml");
+    const TrimRun run = trim_for_flight(s0);
+    ASSERT_TRUE(run.trim.converged);
+    const Scenario s = flight_scenario(s0, run.trim);
+    const auto d = temp_dir(scas ? "scas-on" : "scas-off");
+    {
+      CsvRecorder rec(d.string());
+      fly_from_trim(s0, s, run.trim, &rec);
+    }
+    std::ifstream in(d / "airframe_state.csv");
+    std::string line;
+    std::getline(in, line);
+    while (std::getline(in, line)) {
+      std::istringstream row(line);
+      std::string cell;
+      for (int i = 0; i <= 9; ++i) std::getline(row, cell, ',');  // column 9: q
+      q[scas].push_back(std::stod(cell) / kDeg);
+    }
+    ASSERT_EQ(q[scas].size(), 2001u);
+  }
+  auto peak = [](const std::vector<double>& v, double from_s, double to_s) {
+    double m = 0;
+    for (auto k = static_cast<std::size_t>(from_s / 0.002);
+         k < static_cast<std::size_t>(to_s / 0.002); ++k)
+      m = std::max(m, std::abs(v[k]));
+    return m;
+  };
+  // deg/s: during the pulse both pitch down; afterwards only the augmented one settles.
+  EXPECT_GT(peak(q[false], 0.5, 1.0), 3.0);
+  EXPECT_GT(peak(q[true], 0.5, 1.0), 3.0);
+  EXPECT_GT(peak(q[false], 3.0, 4.0), 10.0);
+  EXPECT_LT(peak(q[true], 2.0, 4.0), 1.0);
+  EXPECT_LT(peak(q[true], 1.0, 2.0), 0.5 * peak(q[false], 1.0, 2.0));
 }
 
 // A device through SDL's virtual joystick, driven by the test: opened by name, its axes read

@@ -30,6 +30,23 @@ struct ControlTravel {
   ControlAxis collective, longitudinal, lateral, pedals;
 };
 
+// Rate-damping stability augmentation (the aircraft file's controls.scas): blade-angle
+// increments opposing the body rates of the same step, each limited to its authority:
+//   d theta1s = -K_q q,  d theta1c = +K_p p,  d theta0tr = +K_r r   (rad, K in s)
+// in the rotor's signs (a nose-up rate gets forward cyclic, a roll to starboard left cyclic, a
+// yaw to starboard left pedal). Gains in degrees of blade angle per degree per second.
+struct ScasAxis {
+  double gain_s = 0;     // s (rad of blade angle per rad/s of rate)
+  double authority = 0;  // rad, |increment| at most this
+};
+struct ScasParams {
+  ScasAxis pitch, roll, yaw;
+};
+// The increments for body rates (p, q, r) in rad/s, added to `c`.
+void add_scas(const ScasParams& s, const Vec3& rates, ControlSample& c);
+// The aircraft file's controls.scas; ConfigError naming the file (and that it is missing).
+ScasParams load_scas(const std::string& aircraft_file);
+
 // Reads the section; ConfigError naming the file, key and range. A file without the section is
 // refused naming it (live controls need it).
 ControlTravel load_control_travel(const std::string& aircraft_file);
