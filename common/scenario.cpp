@@ -118,6 +118,20 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& name) {
   return s;
 }
 
+Scenario replay_scenario(const Scenario& s, const std::string& controls_csv) {
+  YAML::Node root = YAML::Clone(s.root);
+  YAML::Node c = root["controls"];
+  for (const char* k : {"source", "stale_input_s", "scas", "inputs", "replay_file"}) c.remove(k);
+  c["source"] = "replay";
+  c["replay_file"] = controls_csv;
+  YAML::Node run = root["run"];
+  for (const char* k : {"pacing", "real_time_factor", "max_lag_s"}) run.remove(k);
+  run["pacing"] = "as_fast_as_possible";
+  YAML::Emitter em;
+  em << root;
+  return parse_scenario(em.c_str(), s.file);
+}
+
 Scenario load_scenario_file(const std::string& file) {
   return parse_scenario(read_config_file(file), file);
 }

@@ -4,6 +4,7 @@
 # and the recorded topics. Last line of output: the run folder.
 #
 #   deploy/run.sh [SCENARIO] [--domain N] [--profile FILE.xml] [--pin] [--realtime] [--secure [DIR]]
+#                 [--pilot SCRIPT.csv | --pilot stick[:DEVICE]]
 #
 # --secure: DDS Security on (authentication, access control, encryption; README "Security")
 # with the identities in DIR (default deploy/security/generated, made by
@@ -12,6 +13,10 @@
 # (no cross-CPU wake-ups on the critical path; README "Lockstep cost with the Bo 105").
 # --realtime: rotor, airframe and controls at SCHED_FIFO 50, the supervisor at 40, memory locked
 # (needs root or CAP_SYS_NICE; refused, the run goes on at normal priority with a warning).
+# --pilot: for a scenario with controls.source: live, starts heliflex-stick beside the run:
+# playing a stick script (CSV, README "Live controls"), or reading a joystick (DEVICE: its index
+# or part of its name, default 0); stopped when the run ends. Without it, start heliflex-stick
+# yourself on the same domain.
 # Environment: HELIFLEX_DOMAIN_ID (default 0); HELIFLEX_NO_BUILD=1 skips the build step.
 # Ctrl-C stops every process cleanly.
 set -euo pipefail
@@ -22,20 +27,34 @@ profile_args=()
 pin=0
 realtime=0
 secure_dir=""
+pilot=""
 while [ $# -gt 0 ]; do
   case "$1" in
     --domain) domain="$2"; shift 2 ;;
     --profile) profile_args=(--profile "$2"); shift 2 ;;
     --pin) pin=1; shift ;;
     --realtime) realtime=1; shift ;;
+    --pilot) pilot="$2"; shift 2 ;;
     --secure)
       secure_dir="$root/deploy/security/generated"
       if [ $# -ge 2 ] && [ -d "$2" ]; then secure_dir="$(cd "$2" && pwd)"; shift; fi
       shift ;;
-    -h|--help) sed -n '2,19p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,24p' "$0"; exit 0 ;;
     *) scenario="$1"; shift ;;
   esac
 done
+pilot_args=()
+case "$pilot" in
+  "") ;;
+  stick) pilot_args=(--device 0) ;;
+  stick:*) pilot_args=(--device "${pilot#stick:}") ;;
+  *)
+    if [ ! -f "$pilot" ]; then
+      echo "deploy/run.sh: --pilot '$pilot' is neither a script file nor stick[:DEVICE]" >&2
+      exit 2
+    fi
+    pilot_args=(--script "$(cd "$(dirname "$pilot")" && pwd)/$(basename "$pilot")" --duration-s 86400) ;;
+esac
 if [ ! -f "$scenario" ]; then
   echo "deploy/run.sh: scenario file '$scenario' does not exist" >&2
   exit 2
@@ -106,11 +125,19 @@ start_run() {
   $(cpu 1) "$bin/heliflex-monitor" "${common[@]}" --out "$out" --wait-s 60 >"$out/logs/monitor.log" 2>&1 &
   pids+=($!)
   space
+  stick=""
+  if [ ${#pilot_args[@]} -gt 0 ]; then
+    $(cpu 1) "$bin/heliflex-stick" "${common[@]}" "${pilot_args[@]}" >"$out/logs/stick.log" 2>&1 &
+    stick=$!
+    pids+=($stick)
+    space
+  fi
   $(cpu 1) "$bin/heliflex-supervisor" "${common[@]}" "${rt_supervisor[@]}" --scenario "$scenario" --out "$out" --run-id "$run_id" \
     --require-monitor 2>&1 | tee "$out/logs/supervisor.log" >&2 &
   sup=$!
   pids+=($sup)
   wait $sup
+  [ -n "$stick" ] && kill -TERM "$stick" 2>/dev/null
   rc=$(grep -q '"status": "ok"' "$out/report.json" 2>/dev/null && echo 0 || echo 1)
 }
 set +e

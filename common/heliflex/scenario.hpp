@@ -71,4 +71,9 @@ struct Scenario {
 Scenario load_scenario_file(const std::string& file);
 Scenario parse_scenario(const std::string& yaml_text, const std::string& name);
 
+// The scenario `s` (a recorded run's scenario.yaml) flying the controls recorded in
+// `controls_csv` (controls.source: replay) as fast as possible: the pilot and the SCAS are in
+// the recording, so live keys, scas and scheduled inputs are dropped.
+Scenario replay_scenario(const Scenario& s, const std::string& controls_csv);
+
 }  // namespace heliflex

@@ -68,7 +68,12 @@ int main(int argc, char** argv) {
   CLI::App app{"heliflex-sim: run a scenario in one process (the in-process reference)"};
   app.set_version_flag("--version", version_line());
   std::string scenario_file, out_dir, log_level = "info";
-  app.add_option("--scenario", scenario_file, "scenario YAML file")->required();
+  std::string replay_dir;
+  auto* scenario_opt = app.add_option("--scenario", scenario_file, "scenario YAML file");
+  app.add_option("--replay", replay_dir,
+                 "a distributed run's folder: fly its scenario.yaml with the controls it "
+                 "recorded (controls.csv), e.g. a live run's, as fast as possible")
+      ->excludes(scenario_opt);
   app.add_option("--out", out_dir, "run folder")->required();
   app.add_option("--log-level", log_level, "trace, debug, info, warn, error");
   std::string sweep;
@@ -77,10 +82,13 @@ int main(int argc, char** argv) {
                  "trim_sweep.csv to --out and no time run");
   try {
     app.parse(argc, argv);
+    if (scenario_file.empty() && replay_dir.empty())
+      throw CLI::RequiredError("--scenario or --replay");
   } catch (const CLI::ParseError& e) {
     const int rc = app.exit(e);
     return rc == 0 ? exit_code::kOk : exit_code::kConfig;
   }
+  if (!replay_dir.empty()) scenario_file = replay_dir + "/scenario.yaml";
   auto logger = spdlog::stderr_logger_mt("sim");
   logger->set_pattern("[%H:%M:%S.%e] [%n] [%l] %v");
   logger->set_level(spdlog::level::from_str(log_level));
@@ -91,6 +99,8 @@ int main(int argc, char** argv) {
   r.run_id = "in-process";
   try {
     Scenario s = load_scenario_file(scenario_file);
+    if (!replay_dir.empty())
+      s = replay_scenario(s, (std::filesystem::path(replay_dir) / "controls.csv").string());
     if (s.controls_source == ControlSource::kLive)
       throw ConfigError(s.file, "controls.source",
                         "live needs a pilot on the DDS domain: fly it distributed (deploy/run.sh); "

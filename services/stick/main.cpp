@@ -6,6 +6,8 @@
 #include <cctype>
 #include <chrono>
 #include <filesystem>
+#include <optional>
+#include <stdexcept>
 #include <thread>
 
 #include "heliflex/build_id.hpp"
@@ -95,8 +97,19 @@ int publish(const CommonCli& cli, const Options& o) {
   else
     mapping = stick::load_mapping(o.mapping);
   Node node(cli.dds, "heliflex-stick");
-  Writer<heliflex::PilotInput, heliflex::PilotInputPubSubType> w(node, topic::kPilotInput,
-                                                                 QosClass::kPilot);
+  std::optional<Writer<heliflex::PilotInput, heliflex::PilotInputPubSubType>> pilot_w;
+  try {
+    pilot_w.emplace(node, topic::kPilotInput, QosClass::kPilot);
+  } catch (const std::runtime_error& e) {
+    if (cli.dds.security_dir.empty()) throw;
+    // DDS Security's access control refuses the writer to an identity without the permission.
+    throw ConfigError(cli.dds.security_dir, "--identity",
+                      "identity '" + cli.dds.identity + "' may not write " + topic::kPilotInput +
+                          " (" + e.what() +
+                          "; deploy/security/make-certs.sh gives that "
+                          "permission to the identity 'pilot')");
+  }
+  auto& w = *pilot_w;
   const std::string source = !o.source.empty() ? o.source : default_source(o);
   heliflex::PilotInput msg;
   const auto period =

@@ -73,7 +73,12 @@ TEST_F(Pilot, LiveRunFlownByScriptReplaysByteIdentical) {
       "{source: replay, replay_file: " + (dir_ / "live" / "controls.csv").string() +
       ", trim: {theta0_deg: 7.5, theta0tr_deg: 8}}";
   const auto rsc = write_scenario("replay.yaml", scenario(replay, "pacing: as_fast_as_possible"));
-  run_sim(rsc, "sim");
+  // heliflex-sim --replay builds the same replay from the run folder itself.
+  Process sim(bin("heliflex-sim"),
+              {"--replay", (dir_ / "live").string(), "--out", (dir_ / "sim").string()},
+              (dir_ / "sim.log").string());
+  ASSERT_TRUE(sim.wait_for(kProcessDeadline));
+  ASSERT_EQ(*sim.exit_code(), 0);
   FullRun d = start_all(rsc, dir_ / "distributed");
   expect_all_exit(d, 0);
   for (const char* f : kRecordedTopics) {

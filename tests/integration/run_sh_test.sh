@@ -8,7 +8,7 @@ domain="$2"
 work="$(mktemp -d /tmp/heliflex-run-sh-test.XXXXXX)"
 out=""
 cleanup() {
-  [ -n "$out" ] && rm -rf "$out"
+  [ -n "$out" ] && rm -rf $out
   rm -rf "$work"
 }
 trap cleanup EXIT
@@ -35,3 +35,27 @@ for f in controls.csv airframe_state.csv rotor_loads.csv rotor_state.csv; do
   cmp -s "$out/$f" "$work/sim/$f" || { echo "$f differs from heliflex-sim"; exit 1; }
 done
 echo "deploy/run.sh --realtime --pin: ok"
+
+# A live run flown by --pilot SCRIPT: the stick plays it, the controls fly it, the run ends ok
+# and its controls replay byte-identically in heliflex-sim.
+cat >"$work/live.yaml" <<'YAML'
+system: bo105
+aircraft: bo105.yaml
+flight: {speed_kt: 0, altitude_m: 100}
+fidelity: {modes_per_dof: 3, elements: 12, modal_damping: 0.02}
+run: {dt_s: 0.002, duration_s: 0.5, pacing: factor, real_time_factor: 0.5}
+controls: {source: live, stale_input_s: 5, trim: {theta0_deg: 7.5, theta0tr_deg: 8}}
+YAML
+printf 't_s,collective,longitudinal,lateral,pedals\n0,0.5,0,0,0\n3,0.6,0.2,-0.2,0.1\n' >"$work/pilot.csv"
+live="$(HELIFLEX_NO_BUILD=1 timeout 120 "$src/deploy/run.sh" "$work/live.yaml" --domain "$domain" \
+  --pilot "$work/pilot.csv" 2>"$work/live.log" | tail -1)"
+out="$out $live"
+grep -q '"status": "ok"' "$live/report.json" || { echo "live run failed:"; cat "$live/report.json"; tail -20 "$work/live.log"; exit 1; }
+grep -q "flying the pilot input of 'script:pilot.csv'" "$live/logs/controls.log" ||
+  { echo "the controls did not fly the script"; cat "$live/logs/controls.log" "$live/logs/stick.log"; exit 1; }
+pgrep -f "heliflex-stick.*--domain $domain" >/dev/null && { echo "heliflex-stick still running"; exit 1; }
+"$src/build/bin/heliflex-sim" --replay "$live" --out "$work/replay" >/dev/null 2>&1
+for f in controls.csv airframe_state.csv rotor_loads.csv rotor_state.csv blade_loads.csv; do
+  cmp -s "$live/$f" "$work/replay/$f" || { echo "$f: replay differs from the live run"; exit 1; }
+done
+echo "deploy/run.sh --pilot SCRIPT: ok"

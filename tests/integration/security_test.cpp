@@ -174,6 +174,26 @@ TEST_F(Secure, BadCertificatesAreRefusedWithReason) {
       << log("rotor-expired");
 }
 
+// Only an identity with the pilot permission may write PilotInput: heliflex-stick as 'pilot'
+// (its default identity) gets its writer and waits for a reader; as 'observer' (a valid
+// identity without that permission) the writer is refused and it exits 2 saying why.
+TEST_F(Secure, OnlyThePilotIdentityWritesPilotInput) {
+  init(193);
+  make_certs();
+  const auto script =
+      write_scenario("pilot.csv", "t_s,collective,longitudinal,lateral,pedals\n0,0.5,0,0,0\n");
+  auto pilot = start("stick", {"--script", script.string(), "--wait-reader-s", "1"}, "pilot");
+  ASSERT_TRUE(pilot->wait_for(kProcessDeadline));
+  EXPECT_EQ(*pilot->exit_code(), 3) << log("pilot");  // writer made; no live run to read it
+  EXPECT_NE(log("pilot").find("no PilotInput reader within"), std::string::npos) << log("pilot");
+  auto other = start("stick", {"--script", script.string(), "--identity", "observer"}, "observer");
+  ASSERT_TRUE(other->wait_for(kProcessDeadline));
+  EXPECT_EQ(*other->exit_code(), 2) << log("observer");
+  EXPECT_NE(log("observer").find("identity 'observer' may not write heliflex/PilotInput"),
+            std::string::npos)
+      << log("observer");
+}
+
 class Rejection : public RunFixture {};
 
 // Without security: samples with a foreign run_id, steps outside the run and non-finite values

@@ -14,13 +14,13 @@
 
 #include "heliflex/control_schedule.hpp"
 #include "heliflex/errors.hpp"
+#include "heliflex/harness.hpp"
 #include "heliflex/models.hpp"
 #include "heliflex/pilot_controls.hpp"
 #include "heliflex/recorder.hpp"
 #include "heliflex/scenario.hpp"
 #include "heliflex/stick.hpp"
 #include "heliflex/stick_device.hpp"
-#include "heliflex/harness.hpp"
 #include "heliflex/trim.hpp"
 
 namespace heliflex {
@@ -416,6 +416,32 @@ TEST(Scas, RateDampingHoldsThePitchAt80ktAfterAPulse) {
   EXPECT_GT(peak(q[false], 3.0, 4.0), 10.0);
   EXPECT_LT(peak(q[true], 2.0, 4.0), 1.0);
   EXPECT_LT(peak(q[true], 1.0, 2.0), 0.5 * peak(q[false], 1.0, 2.0));
+}
+
+// Every documented file under deploy/ loads: each scenario (and its controls model, the aircraft
+// file's travel and SCAS included), each stick mapping and each stick script.
+TEST(DeployFiles, EveryScenarioMappingAndScriptLoads) {
+  const std::filesystem::path deploy = std::filesystem::path(HELIFLEX_SOURCE_DIR) / "deploy";
+  int scenarios = 0, mappings = 0, scripts = 0;
+  for (const auto& e : std::filesystem::directory_iterator(deploy / "scenarios")) {
+    SCOPED_TRACE(e.path().string());
+    const Scenario s = load_scenario_file(e.path().string());
+    EXPECT_NE(make_controls_model(s), nullptr);
+    ++scenarios;
+  }
+  for (const auto& e : std::filesystem::directory_iterator(deploy / "sticks")) {
+    SCOPED_TRACE(e.path().string());
+    if (e.path().extension() == ".yaml") {
+      stick::load_mapping(e.path().string());
+      ++mappings;
+    } else if (e.path().extension() == ".csv") {
+      EXPECT_GT(stick::load_script(e.path().string()).size(), 1u);
+      ++scripts;
+    }
+  }
+  EXPECT_GE(scenarios, 8);
+  EXPECT_GE(mappings, 1);
+  EXPECT_GE(scripts, 1);
 }
 
 // A device through SDL's virtual joystick, driven by the test: opened by name, its axes read
