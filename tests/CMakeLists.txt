@@ -74,6 +74,10 @@ target_compile_definitions(dds_pingpong_bench PRIVATE HELIFLEX_BIN_DIR="${CMAKE_
 target_link_libraries(dds_pingpong_bench PRIVATE heliflex_dds)
 target_compile_options(dds_pingpong_bench PRIVATE ${HELIFLEX_WARNINGS})
 
+add_executable(pilot_latency_bench bench/pilot_latency_bench.cpp)
+target_link_libraries(pilot_latency_bench PRIVATE heliflex_dds)
+target_compile_options(pilot_latency_bench PRIVATE ${HELIFLEX_WARNINGS})
+
 add_executable(modes_bench bench/modes_bench.cpp)
 target_compile_definitions(modes_bench PRIVATE HELIFLEX_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 target_link_libraries(modes_bench PRIVATE heliflex_rotor_model benchmark::benchmark)
