@@ -2,17 +2,20 @@
 # Pilot input latency in a real-time live run: deploy/run.sh flies a live scenario (the main
 # job's fidelity by default) and pilot_latency_bench is its pilot, timing PilotInput ->
 # ControlInputs -> AirframeState (README "Live controls").
-#   tests/bench/pilot_latency.sh [--fidelity main|fast] [--changes N] [--domain D]
+#   tests/bench/pilot_latency.sh [--fidelity main|fast] [--changes N] [--domain D] [--transport shm|udp]
+# --transport: how the bench's own readers and its writer attach (default udp, as monitors do).
 set -euo pipefail
 root="$(cd "$(dirname "$0")/../.." && pwd)"
 fidelity=main
 changes=40
 domain=194
+transport=udp
 while [ $# -gt 0 ]; do
   case "$1" in
     --fidelity) fidelity="$2"; shift 2 ;;
     --changes) changes="$2"; shift 2 ;;
     --domain) domain="$2"; shift 2 ;;
+    --transport) transport="$2"; shift 2 ;;
     *) echo "pilot_latency.sh: unknown argument '$1'" >&2; exit 2 ;;
   esac
 done
@@ -35,8 +38,8 @@ controls: {source: live, stale_input_s: 1}
 YAML
 HELIFLEX_NO_BUILD=1 "$root/deploy/run.sh" "$work/live.yaml" --domain "$domain" >"$work/run.out" 2>"$work/run.log" &
 run=$!
-"$root/build/bin/pilot_latency_bench" --domain "$domain" --changes "$changes"
+"$root/build/bin/pilot_latency_bench" --domain "$domain" --transport "$transport" --changes "$changes"
 wait $run || true
 out="$(tail -1 "$work/run.out")"
 echo "run folder: $out"
-grep -o '"late_steps": [0-9]*' "$out/report.json" || true
+python3 -c "import json,sys; t=json.load(open(sys.argv[1]))['timing']; print('run: %d steps, %d late, lateness p50 %.2f p99 %.2f max %.2f ms' % (t['steps'], t['late_steps'], t['lateness_ms']['p50'], t['lateness_ms']['p99'], t['lateness_ms']['max']))" "$out/report.json"
