@@ -797,7 +797,11 @@ class RoleLoop {
       drain_inputs();
       if (compute()) last_progress_ = SteadyClock::now();
       // A gap seen here is asked for at once; the blocked-since time is taken at the arrival.
-      request_missing();
+      const auto sleep = request_missing();
+      // The loop sleeps until loop_wakes_at_; wake it now if it must look sooner (the controls
+      // with SCAS: a late airframe state released a step here, and the next step's slot comes
+      // before the loop's 20 ms repair timeout would end).
+      if (SteadyClock::now() + sleep < loop_wakes_at_) critical_guard_.set_trigger_value(true);
     } catch (...) {
       listener_failure_ = std::current_exception();
     }
@@ -867,6 +871,7 @@ class RoleLoop {
       drain_inputs();
       if (compute()) last_progress_ = SteadyClock::now();
       sleep = request_missing();
+      loop_wakes_at_ = SteadyClock::now() + sleep;
       if (const auto rc = supervisor_lost(false)) return *rc;
       const bool waiting = next_k_ <= grant_until_ && next_k_ < n_steps_;
       if (!waiting) last_progress_ = SteadyClock::now();
@@ -924,8 +929,9 @@ class RoleLoop {
   // The critical-input listener's parts come before node_, so that they outlive the readers.
   CriticalInputListener critical_listener_{*this};
   fdds::GuardCondition critical_guard_;
-  std::mutex step_mutex_;   // the step loop and the critical-input listener
-  bool listening_ = false;  // under step_mutex_
+  std::mutex step_mutex_;                    // the step loop and the critical-input listener
+  bool listening_ = false;                   // under step_mutex_
+  SteadyClock::time_point loop_wakes_at_{};  // under step_mutex_: the loop's next timeout
   Node node_;
   StatusPublisher status_;
   PeerTracker peers_;

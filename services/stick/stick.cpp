@@ -99,7 +99,11 @@ AxisMap read_axis(const YamlFields& top, const char* key) {
 }  // namespace
 
 StickMapping load_mapping(const std::string& file) {
-  const YamlFields top(load_yaml_file(file), file);
+  const YAML::Node doc = load_yaml_file(file);
+  if (!doc.IsMap())
+    throw ConfigError(file, "(document)",
+                      "must be a YAML map of collective, longitudinal, lateral, pedals, buttons");
+  const YamlFields top(doc, file);
   top.only_keys({"collective", "longitudinal", "lateral", "pedals", "buttons"});
   StickMapping m;
   m.collective = read_axis(top, "collective");

@@ -185,6 +185,18 @@ TEST_F(Pilot, StickRefusesBadInputAndWaitsWithADeadline) {
   auto l = stick({"--list"});
   ASSERT_TRUE(l->wait_for(kProcessDeadline));
   EXPECT_EQ(*l->exit_code(), 0);
+  // No device on this machine: calibration prints nothing and ends; the device mode waits
+  // for the device (publishing nothing) until its duration.
+  auto c = stick({"--calibrate", "--duration-s", "0.3"});
+  ASSERT_TRUE(c->wait_for(kProcessDeadline));
+  EXPECT_EQ(*c->exit_code(), 0);
+  auto d = stick({"--device", "no such stick", "--duration-s", "0.5"});
+  ASSERT_TRUE(d->wait_for(kProcessDeadline));
+  EXPECT_EQ(*d->exit_code(), 0);
+  EXPECT_NE(log("stick").find("waiting for device 'no such stick'"), std::string::npos);
+  auto m = stick({"--mapping", bad.string()});  // a CSV is not a mapping
+  ASSERT_TRUE(m->wait_for(kProcessDeadline));
+  EXPECT_EQ(*m->exit_code(), 2);
 }
 
 }  // namespace
