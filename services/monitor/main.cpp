@@ -413,8 +413,10 @@ class Monitor {
     if (!force && now - last_line_ < std::chrono::seconds(1)) return;
     last_line_ = now;
     std::string services;
+    // A running service's note (the live controls: "pilot input stale: ...") beside its state.
     for (const auto& [name, p] : peers_.peers())
-      services += fmt::format(" {}={}", name, state_name(p.state));
+      services += fmt::format(" {}={}{}", name, state_name(p.state),
+                              p.message.empty() ? "" : " (" + p.message + ")");
     // Paced runs: the supervisor's lateness of the last step, shown as the real-time margin.
     std::string margin;
     if (const PeerInfo* sup = peers_.find("supervisor"); sup && sup->lag_ms != 0)

@@ -116,6 +116,9 @@ TEST_F(Pilot, MissingBadAndStaleInputIsHeldAndCounted) {
       << "a refused pilot sample was flown";
   EXPECT_NE(read_file(dir_ / "bad" / "service_status.csv").find("no pilot input yet"),
             std::string::npos);
+  EXPECT_NE(log("monitor").find("controls=RUNNING (no pilot input yet: holding the trim)"),
+            std::string::npos)
+      << "the monitor's status line does not show the controls' note";
 
   // A pilot that stops after half a second (before or during the stepping).
   const auto script = write_scenario("pilot.csv",
