@@ -40,6 +40,7 @@ nlohmann::json to_json(const RunReport& r) {
                              {"instance", s.instance},
                              {"state", s.state},
                              {"message", s.message},
+                             {"build_id", s.build_id},
                              {"rejected_samples", s.rejected_samples},
                              {"repaired_inputs", s.repaired_inputs}});
   }
@@ -48,6 +49,7 @@ nlohmann::json to_json(const RunReport& r) {
     j["observers"].push_back({{"name", o.name},
                               {"state", o.state},
                               {"message", o.message},
+                              {"build_id", o.build_id},
                               {"rejected_samples", o.rejected_samples},
                               {"joined_step", o.joined_step},
                               {"recorded_step", o.recorded_step}});

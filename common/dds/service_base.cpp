@@ -13,6 +13,8 @@
 #include <cstring>
 #include <limits>
 
+#include "heliflex/build_id.hpp"
+
 namespace heliflex::dds {
 
 std::atomic<bool> g_stop_requested{false};
@@ -103,6 +105,7 @@ StatusPublisher::StatusPublisher(Node& node, const std::string& service,
       instance_(instance.empty() ? make_instance_id() : instance) {
   status_.service(service);
   status_.instance(instance_);
+  status_.build_id(build_id());
   status_.state(heliflex::SERVICE_STARTING);
   status_.step(-1);
   publish();
@@ -222,6 +225,7 @@ bool PeerTracker::poll() {
       p.state = sample_.state();
       p.step = sample_.step();
       p.message = sample_.message();
+      p.build_id = sample_.build_id();
       p.rejected_samples = sample_.rejected_samples();
       p.repaired_inputs = sample_.repaired_inputs();
       p.step_compute_us = sample_.step_compute_us();

@@ -16,14 +16,14 @@ struct LatencyStats {
 LatencyStats latency_stats(std::vector<double> samples_us);
 
 struct ServiceEntry {
-  std::string name, instance, state, message;
+  std::string name, instance, state, message, build_id;
   unsigned long long rejected_samples = 0;  // input samples refused (foreign run, bad step, NaN)
   unsigned long long repaired_inputs = 0;   // step inputs lost and recovered by re-request
 };
 
 // An observer (heliflex-monitor) seen during the run, by its instance name.
 struct ObserverEntry {
-  std::string name, state, message;
+  std::string name, state, message, build_id;
   unsigned long long rejected_samples = 0;
   long long joined_step = -1;    // the run's next step when it was first seen (0: from the start)
   long long recorded_step = -1;  // last step it reported recorded (its last heartbeat)

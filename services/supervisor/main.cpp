@@ -46,10 +46,11 @@ struct RunError {
 class Supervisor {
  public:
   Supervisor(const CommonCli& cli, Scenario s, std::string out_dir, int monitors_required,
-             const std::string& run_id)
+             const std::string& run_id, bool allow_mixed_builds)
       : s_(std::move(s)),
         out_dir_(std::move(out_dir)),
         monitors_required_(monitors_required),
+        allow_mixed_builds_(allow_mixed_builds),
         node_(cli.dds, "heliflex-supervisor"),
         status_(node_, "supervisor"),
         peers_(node_),
@@ -154,6 +155,28 @@ class Supervisor {
       }
     }
     spdlog::info("discovered all services in {:.3f} s", seconds_since(start));
+    return check_builds();
+  }
+
+  // Every service of the run must be this supervisor's build (bit-identical results across
+  // hosts rest on it), unless --allow-mixed-builds; an observer of another build is named only.
+  std::optional<RunError> check_builds() {
+    const std::string mine = build_id();
+    for (const auto& name : required_) {
+      const PeerInfo* p = peers_.find(name);
+      if (!p || p->build_id == mine) continue;
+      const std::string what = "service " + name + " is build '" + p->build_id +
+                               "', this supervisor build '" + mine + "'";
+      if (!allow_mixed_builds_)
+        return RunError{name, -1,
+                        what + ": start every service from one build (or --allow-mixed-builds)",
+                        exit_code::kPeerFault};
+      spdlog::warn("{} (--allow-mixed-builds: results may differ from a run of one build)", what);
+    }
+    for (const auto& [name, p] : peers_.observers())
+      if (p.build_id != mine)
+        spdlog::warn("observer {} is build '{}', this supervisor build '{}'", name, p.build_id,
+                     mine);
     return std::nullopt;
   }
 
@@ -166,6 +189,7 @@ class Supervisor {
     c.n_steps(s_.n_steps);
     c.t0(0.0);
     c.monitors_required(monitors_required_);
+    c.build_id(build_id());
     config_w_.write(c);
     config_written_ = true;
     const auto start = SteadyClock::now();
@@ -519,13 +543,14 @@ class Supervisor {
       spdlog::warn("no final state from {} after the {} command", waiting_for,
                    err ? "abort" : "stop");
     for (const auto& [name, p] : peers_.peers()) {
-      report_.services.push_back({name, p.instance, state_name(p.state), p.message,
+      report_.services.push_back({name, p.instance, state_name(p.state), p.message, p.build_id,
                                   p.rejected_samples, p.repaired_inputs});
     }
     // Every observer seen (one that never had the config is listed too: it was there).
     for (const auto& [name, p] : peers_.observers()) {
       const auto it = observer_joined_.find(name);
-      report_.observers.push_back({name, state_name(p.state), p.message, p.rejected_samples,
+      report_.observers.push_back({name, state_name(p.state), p.message, p.build_id,
+                                   p.rejected_samples,
                                    it == observer_joined_.end() ? -1 : it->second, p.step});
     }
     if (peers_.stale_samples() > 0)
@@ -549,6 +574,7 @@ class Supervisor {
   Scenario s_;
   std::string out_dir_;
   int monitors_required_;
+  bool allow_mixed_builds_;
   Node node_;
   StatusPublisher status_;
   PeerTracker peers_;
@@ -590,6 +616,10 @@ int main(int argc, char** argv) {
   app.add_flag("--require-monitor", require_monitor,
                "wait for a heliflex-monitor before starting (its recording is then complete); "
                "run.require_monitors: N in the scenario waits for N");
+  bool allow_mixed_builds = false;
+  app.add_flag("--allow-mixed-builds", allow_mixed_builds,
+               "run services of another build than this supervisor's (their build ids are "
+               "warned about and in report.json); default: such a run is refused");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -632,7 +662,7 @@ int main(int argc, char** argv) {
     int rc = exit_code::kInternal;
     {
       const int monitors = std::max(require_monitor ? 1 : 0, s.require_monitors);
-      Supervisor sup(cli, std::move(s), out_dir, monitors, run_id);
+      Supervisor sup(cli, std::move(s), out_dir, monitors, run_id, allow_mixed_builds);
       rc = sup.run();
       arm_exit_watchdog(rc);  // the report is written; DDS teardown must not hold the process
     }

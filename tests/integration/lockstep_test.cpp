@@ -408,6 +408,49 @@ TEST_F(Lockstep, BadRunConfigRefusedByService) {
   EXPECT_EQ(*r.airframe->exit_code(), 2);
 }
 
+// A service of another build (HELIFLEX_TEST_BUILD_ID, the build-id test hook) is refused before
+// the run starts, naming both builds; with --allow-mixed-builds the run goes on and report.json
+// gives every service's build.
+TEST_F(Lockstep, ServiceOfAnotherBuildIsRefusedUnlessAllowed) {
+  init(200);
+  const auto sc = write_scenario("s.yaml", two_mass_scenario(0.2));
+  for (const bool allow : {false, true}) {
+    const auto out = dir_ / (allow ? "allowed" : "refused");
+    FullRun r;
+    // Refused, the services get no run config: they give up after --wait-config-s.
+    const std::vector<std::string> wait{"--wait-config-s", allow ? "20" : "3"};
+    ::setenv("HELIFLEX_TEST_BUILD_ID", "other-build", 1);
+    r.rotor = start("rotor", wait, allow ? "rotor2" : "rotor");
+    ::unsetenv("HELIFLEX_TEST_BUILD_ID");
+    r.airframe = start("airframe", wait, allow ? "airframe2" : "airframe");
+    r.controls = start("controls", wait, allow ? "controls2" : "controls");
+    std::vector<std::string> a{"--scenario", sc.string(), "--out", out.string()};
+    if (allow) a.push_back("--allow-mixed-builds");
+    r.supervisor = start("supervisor", a, allow ? "supervisor2" : "supervisor");
+    ASSERT_TRUE(r.supervisor->wait_for(kProcessDeadline));
+    const auto rep = report(out);
+    if (!allow) {
+      EXPECT_EQ(*r.supervisor->exit_code(), 3);
+      EXPECT_EQ(rep["status"], "error");
+      EXPECT_EQ(rep["error"]["service"], "rotor");
+      const std::string why = rep["error"]["reason"];
+      EXPECT_NE(why.find("service rotor is build 'other-build', this supervisor build '" +
+                         std::string(rep["build_id"]) + "'"),
+                std::string::npos)
+          << why;
+    } else {
+      EXPECT_EQ(*r.supervisor->exit_code(), 0) << log("supervisor2");
+      EXPECT_EQ(rep["status"], "ok");
+      for (const auto& s : rep["services"])
+        EXPECT_EQ(s["build_id"], s["name"] == "rotor" ? "other-build" : rep["build_id"]) << s;
+      EXPECT_NE(log("supervisor2").find("--allow-mixed-builds: results may differ"),
+                std::string::npos);
+    }
+    for (auto* p : {r.rotor.get(), r.airframe.get(), r.controls.get()})
+      EXPECT_TRUE(p->wait_for(kProcessDeadline));
+  }
+}
+
 TEST_F(Lockstep, BadDomainIdIsRefused) {
   init(121);
   Process p(bin("heliflex-rotor"), {"--domain", "300"}, (dir_ / "rotor.log").string());

@@ -29,9 +29,9 @@ TEST_F(ModesCli, EveryProgramSaysItsBuild) {
   init(0);
   const std::string want = std::string("heliflex ") + heliflex::build_id() + "\n";
   EXPECT_NE(std::string(heliflex::build_id()), "");
-  for (const char* p :
-       {"heliflex-rotor", "heliflex-airframe", "heliflex-controls", "heliflex-supervisor",
-        "heliflex-monitor", "heliflex-sim", "heliflex-report", "heliflex-modes"}) {
+  for (const char* p : {"heliflex-rotor", "heliflex-airframe", "heliflex-controls",
+                        "heliflex-supervisor", "heliflex-monitor", "heliflex-sim",
+                        "heliflex-report", "heliflex-modes", "heliflex-stick"}) {
     const std::string out = std::string(p) + ".version";
     Process proc(bin(p), {"--version"}, (dir_ / out).string());
     ASSERT_TRUE(proc.wait_for(30)) << p;

@@ -112,6 +112,7 @@ struct PeerInfo {
   heliflex::ServiceState state = heliflex::SERVICE_STARTING;
   long long step = -1;
   std::string message;
+  std::string build_id;  // git describe of the peer's build
   unsigned long long rejected_samples = 0;
   unsigned long long repaired_inputs = 0;
   double step_compute_us = 0;  // the peer's mean model time per step so far
