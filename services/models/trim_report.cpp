@@ -7,6 +7,7 @@
 #include <string>
 
 #include "heliflex/bo105_system.hpp"
+#include "heliflex/control_schedule.hpp"
 #include "heliflex/yaml_fields.hpp"
 
 namespace heliflex {
@@ -83,10 +84,25 @@ void log_derivatives(const Derivatives& dv) {
   spdlog::info("{}", line);
 }
 
-void report_trim(const TrimRun& run, const std::string& type, nlohmann::json& extra) {
+void report_trim(const Scenario& s, const TrimRun& run, nlohmann::json& extra) {
   log_trim(run.trim);
   extra["trim"] = trim_json(run.trim, run.trim_wall_s);
-  extra["trim"]["type"] = type;
+  extra["trim"]["type"] = s.trim_type;
+  // The flight flies the trim's controls (flight_scenario): the scenario's controls.trim, if it
+  // gave one, is replaced, and said so.
+  ControlSample given;
+  const auto c = YamlFields(s.root, s.file).optional_child("controls");
+  if (c) given = parse_control_schedule(*c).trim;
+  const double d = kDeg;
+  extra["trim"]["replaced_controls_trim"] = {{"theta0_deg", given.theta0 * d},
+                                             {"theta1s_deg", given.theta1s * d},
+                                             {"theta1c_deg", given.theta1c * d},
+                                             {"theta0tr_deg", given.theta0tr * d}};
+  if (c && c->has("trim"))
+    spdlog::info(
+        "the trim's controls replace the scenario's controls.trim (theta0 {:.2f} theta1s {:.2f} "
+        "theta1c {:.2f} theta0tr {:.2f} deg) for the flight",
+        given.theta0 * d, given.theta1s * d, given.theta1c * d, given.theta0tr * d);
   if (run.derivatives) {
     log_derivatives(*run.derivatives);
     extra["derivatives"] = derivatives_json(*run.derivatives, run.derivatives_wall_s);

@@ -114,7 +114,7 @@ int main(int argc, char** argv) {
       // held hub at the trim controls).
       const TrimRun run = trim_for_flight(s);
       const TrimSolution& t = run.trim;
-      report_trim(run, s.trim_type, r.extra);
+      report_trim(s, run, r.extra);
       if (!t.converged) {
         r.status = "error";
         r.error_service = "sim";

@@ -315,7 +315,7 @@ class Supervisor {
       return RunError{"supervisor", 0, std::string("trim: ") + e.what(), exit_code::kConfig};
     }
     const TrimSolution& t = run.trim;
-    report_trim(run, s_.trim_type, report_.extra);
+    report_trim(s_, run, report_.extra);
     heliflex::TrimResult r;
     to_idl(t, run_id_, r);
     trim_result_w_.write(r);
@@ -644,6 +644,21 @@ int main(int argc, char** argv) {
       initial_airframe(s);
       flight_atmosphere(s);
       rotor_fidelity(s);
+      // So is the aircraft file (its blade and aerofoil, the control travel of live controls,
+      // the SCAS gains) when this host has it; a replay's controls.csv is the controls host's.
+      bool have_aircraft = true;
+      try {
+        aircraft_file(s);
+      } catch (const ConfigError& e) {
+        have_aircraft = false;
+        spdlog::info("{}: not on this host; each service checks the aircraft file it has",
+                     e.what());
+      }
+      if (have_aircraft) {
+        make_rotor_model(s);
+        make_airframe_model(s);
+        if (s.controls_source != ControlSource::kReplay) make_controls_model(s);
+      }
     }
   } catch (const ConfigError& e) {
     spdlog::error("{}", e.what());

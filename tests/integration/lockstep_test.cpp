@@ -381,6 +381,26 @@ TEST_F(Lockstep, BadScenarioRefusedBySupervisor) {
                 "allowed [-50, 50]"),
             std::string::npos)
       << report(dir_ / "out2").dump();
+  // And the aircraft file, when the supervisor's host has it: here a live run's control travel
+  // without any (a copy of the Bo 105 file with one control's ends equal).
+  std::string aircraft =
+      read_file(std::string(HELIFLEX_SOURCE_DIR) + "/deploy/aircraft/bo105.yaml");
+  aircraft.replace(aircraft.find("{at_min: 7.0, at_max: -7.0}"), 27, "{at_min: 7.0, at_max: 7.0}");
+  const std::string data = std::string(HELIFLEX_SOURCE_DIR) + "/deploy/";
+  aircraft.replace(aircraft.find("bo105-blade.yaml"), 16, data + "aircraft/bo105-blade.yaml");
+  aircraft.replace(aircraft.find("../airfoils/"), 12, data + "airfoils/");
+  write_scenario("bad-aircraft.yaml", aircraft);
+  const auto live = write_scenario(
+      "live.yaml", "system: bo105\naircraft: " + (dir_ / "bad-aircraft.yaml").string() +
+                       "\nflight: {speed_kt: 0}\nrun: {dt_s: 0.002, duration_s: 0.1, pacing: "
+                       "real_time}\ncontrols: {source: live}\n");
+  auto sup3 = start_supervisor(live, dir_ / "out3", false);
+  ASSERT_TRUE(sup3->wait_for(kProcessDeadline));
+  EXPECT_EQ(*sup3->exit_code(), 2);
+  EXPECT_NE(report(dir_ / "out3")["error"]["reason"].get<std::string>().find(
+                "bad-aircraft.yaml: controls.lateral_deg: at_min and at_max must differ"),
+            std::string::npos)
+      << report(dir_ / "out3").dump();
 }
 
 // A scenario that only a service can judge (the model's own section): the service answers with

@@ -2,6 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include "heliflex/scenario.hpp"
+#include "heliflex/trim.hpp"
+#include "heliflex/trim_report.hpp"
+
 namespace heliflex {
 namespace {
 
@@ -26,6 +30,37 @@ TEST(Report, ErrorFieldsAndCtr) {
   EXPECT_EQ(j["error"]["service"], "rotor");
   EXPECT_EQ(j["error"]["step"], 42);
   EXPECT_DOUBLE_EQ(j["timing"]["ctr"].get<double>(), 0.5);
+}
+
+}  // namespace
+}  // namespace heliflex
+
+namespace heliflex {
+namespace {
+
+// A trim replaces the scenario's controls.trim for the flight: report.json says what it
+// replaced (the scenario's values, degrees), and nothing was replaced without a controls.trim.
+TEST(Report, TrimSaysWhatItReplaced) {
+  const std::string base =
+      "system: bo105\naircraft: bo105.yaml\nflight: {speed_kt: 80, altitude_m: 500}\n"
+      "fidelity: {modes_per_dof: 3, elements: 12, inflow_states: uniform, modal_damping: 0.05}\n"
+      "trim: {type: free_flight}\nrun: {dt_s: 0.002, duration_s: 0.1}\n";
+  for (const bool given : {false, true}) {
+    const Scenario s = parse_scenario(
+        base + (given ? "controls: {trim: {theta0_deg: 7.5, theta1s_deg: -1, theta0tr_deg: 8}}\n"
+                      : ""),
+        "t.yaml");
+    const TrimRun run = trim_for_flight(s);
+    ASSERT_TRUE(run.trim.converged);
+    nlohmann::json extra = nlohmann::json::object();
+    report_trim(s, run, extra);
+    const auto& r = extra["trim"]["replaced_controls_trim"];
+    EXPECT_NEAR(r["theta0_deg"].get<double>(), given ? 7.5 : 0.0, 1e-12);
+    EXPECT_NEAR(r["theta1s_deg"].get<double>(), given ? -1.0 : 0.0, 1e-12);
+    EXPECT_NEAR(r["theta1c_deg"].get<double>(), 0.0, 1e-12);
+    EXPECT_NEAR(r["theta0tr_deg"].get<double>(), given ? 8.0 : 0.0, 1e-12);
+    EXPECT_EQ(extra["trim"]["type"], "free_flight");
+  }
 }
 
 }  // namespace

@@ -21,9 +21,12 @@ nlohmann::json derivatives_json(const Derivatives& d, double wall_s);
 // One log line per iteration, one for the trim, one for the derivatives.
 void log_trim(const TrimSolution& t);
 void log_derivatives(const Derivatives& d);
-// All of it for a trimmed run: logs the trim (and derivatives) and puts `trim` (with its `type`)
-// and `derivatives` into a report's extra block. The same for heliflex-sim and the supervisor.
-void report_trim(const TrimRun& run, const std::string& type, nlohmann::json& extra);
+// All of it for a trimmed run of scenario `s`: logs the trim (and derivatives) and puts `trim`
+// (with its `type`, and `replaced_controls_trim`: the scenario's controls.trim, which the trim's
+// controls replace in the flight, in degrees) and `derivatives` into a report's extra block,
+// and says in the log that the trim replaces controls.trim. The same for heliflex-sim and the
+// supervisor.
+void report_trim(const Scenario& s, const TrimRun& run, nlohmann::json& extra);
 // report.json "atmosphere" of a Bo 105 run (nothing for other systems): altitude_m,
 // temperature_k, pressure_pa, density_kg_m3, speed_of_sound_m_s, and whether the density was
 // given (density_given) rather than the ISA's.
