@@ -60,7 +60,9 @@ if [ ! -f "$scenario" ]; then
   exit 2
 fi
 # HELIFLEX_NO_BUILD=1: use build/bin as it is (the tests of this script).
-[ "${HELIFLEX_NO_BUILD:-0}" = 1 ] || "$root/deploy/build.sh" >/dev/null
+# Only the programs a run starts are built (deploy/test.sh builds the tests and the rest).
+[ "${HELIFLEX_NO_BUILD:-0}" = 1 ] || "$root/deploy/build.sh" heliflex-rotor heliflex-airframe \
+  heliflex-controls heliflex-monitor heliflex-supervisor heliflex-stick heliflex-report >/dev/null
 bin="$root/build/bin"
 common=(--domain "$domain" "${profile_args[@]}" ${HELIFLEX_DDS_LOG:+--dds-log "$HELIFLEX_DDS_LOG"})
 if [ -n "$secure_dir" ]; then
