@@ -1,7 +1,7 @@
 # Fly the Bo 105 yourself: trimmed at 80 kt, then 60 s in real time with live controls from a
 # stick (heliflex-stick, a cockpit, any PilotInput writer; README "Live controls") and the
 # rate-damping SCAS engaged (its button on the stick switches it). At 3 modes and uniform
-# inflow, which keeps real time on a 2-core machine.
+# inflow: the model takes a fraction of each 2 ms step on a 2-core machine.
 #   deploy/run.sh deploy/scenarios/bo105-live.yaml --pilot stick          # a joystick
 #   deploy/run.sh deploy/scenarios/bo105-live.yaml --pilot deploy/sticks/demo-pulses.csv
 name: Bo 105 80 kt, live controls
