@@ -174,6 +174,21 @@ void CsvRecorder::flush() {
   last_flush_ = std::chrono::steady_clock::now();
 }
 
+bool parse_csv_numbers(const std::string& line, std::vector<double>& out) {
+  out.clear();
+  const char* p = line.c_str();
+  while (true) {
+    char* end = nullptr;
+    errno = 0;
+    const double x = std::strtod(p, &end);
+    if (end == p || errno != 0 || !std::isfinite(x)) return false;
+    out.push_back(x);
+    if (*end == '\0') return true;
+    if (*end != ',') return false;
+    p = end + 1;
+  }
+}
+
 std::vector<ControlSample> read_controls_csv(const std::string& file) {
   std::ifstream in(file);
   if (!in) throw ConfigError(file, "(file)", "cannot be read (a run folder's controls.csv)");
@@ -187,30 +202,23 @@ std::vector<ControlSample> read_controls_csv(const std::string& file) {
     ++n;
     const std::string where = "line " + std::to_string(n);
     ControlSample c;
-    std::array<double, 9> v{};
-    const char* p = line.c_str();
-    char* end = nullptr;
-    errno = 0;
-    const long long step = std::strtoll(p, &end, 10);
-    bool ok = end != p && *end == ',' && errno == 0;
-    for (std::size_t i = 0; ok && i < v.size(); ++i) {
-      p = end + 1;
-      v[i] = std::strtod(p, &end);
-      ok = end != p && std::isfinite(v[i]) && *end == (i + 1 == v.size() ? '\0' : ',');
-    }
-    if (!ok)
+    std::vector<double> v;
+    if (!parse_csv_numbers(line, v) || v.size() != 10 || v[0] != std::floor(v[0]) || v[0] < 0 ||
+        v[0] > 1e15)
       throw ConfigError(file, where, "expected a step and 9 finite numbers separated by commas");
+    const auto step = static_cast<long long>(v[0]);
     if (step != static_cast<long long>(rows.size()))
       throw ConfigError(file, where,
                         fmt::format("step {} where step {} was due (steps 0, 1, 2, ... in order)",
                                     step, rows.size()));
     c.step = step;
-    c.t = v[0];
-    c.theta0 = v[1];
-    c.theta1s = v[2];
-    c.theta1c = v[3];
-    c.theta0tr = v[4];
-    for (int i = 0; i < 4; ++i) c.aux[i] = v[5 + i];
+    c.t = v[1];
+    c.theta0 = v[2];
+    c.theta1s = v[3];
+    c.theta1c = v[4];
+    c.theta0tr = v[5];
+    for (int i = 0; i < 4; ++i)
+      c.aux[static_cast<std::size_t>(i)] = v[6 + static_cast<std::size_t>(i)];
     rows.push_back(c);
   }
   return rows;

@@ -100,10 +100,11 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& name) {
     const ControlSchedule cs = parse_control_schedule(*c);
     s.controls_source = cs.source;
     s.scas = cs.scas;
+    s.stale_input_s = cs.stale_input_s;
     if (s.scas && s.system != "bo105")
-      throw ConfigError(name, "controls.scas",
-                        "needs an aircraft's SCAS gains (system bo105); allowed for " + s.system +
-                            ": false");
+      throw ConfigError(
+          name, "controls.scas",
+          "needs an aircraft's SCAS gains (system bo105); allowed for " + s.system + ": false");
     if (s.controls_source == ControlSource::kLive) {
       if (s.pacing.mode == PacingMode::kAsFastAsPossible)
         throw ConfigError(name, "controls.source",

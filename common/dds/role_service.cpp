@@ -13,7 +13,6 @@
 #include <string_view>
 
 #include "heliflex/build_id.hpp"
-#include "heliflex/control_schedule.hpp"
 #include "heliflex/dds/convert.hpp"
 #include "heliflex/dds/service_base.hpp"
 #include "heliflex/errors.hpp"
@@ -225,9 +224,6 @@ class RoleLoop {
           controls_ = make_controls_model(scenario_);
           if (controls_->live()) {
             pilot_r_.emplace(node_, topic::kPilotInput, QosClass::kPilot);
-            stale_input_s_ =
-                parse_control_schedule(YamlFields(scenario_.root, scenario_.file).child("controls"))
-                    .stale_input_s;
             status_.set_note(kNoPilotYet);
           }
           if (controls_->needs_airframe()) {
@@ -531,13 +527,13 @@ class RoleLoop {
       last_pilot_at_ = now;
       have_pilot_ = true;
     }
-    const bool stale =
-        have_pilot_ && std::chrono::duration<double>(now - last_pilot_at_).count() > stale_input_s_;
+    const bool stale = have_pilot_ && std::chrono::duration<double>(now - last_pilot_at_).count() >
+                                          scenario_.stale_input_s;
     const char* note = !have_pilot_ ? kNoPilotYet : stale ? kPilotStale : "";
     if (note != pilot_note_) {
       if (note == kPilotStale)
-        spdlog::warn("no pilot input for {} s at step {}: holding the last", stale_input_s_,
-                     next_k_);
+        spdlog::warn("no pilot input for {} s at step {}: holding the last",
+                     scenario_.stale_input_s, next_k_);
       else if (note[0] == 0)
         spdlog::info("pilot input live at step {}", next_k_);
       status_.set_note(note);
@@ -977,7 +973,6 @@ class RoleLoop {
   // Live controls (controls.source: live).
   std::optional<Reader<heliflex::PilotInput, heliflex::PilotInputPubSubType>> pilot_r_;
   heliflex::PilotInput pilot_msg_;
-  double stale_input_s_ = 0.5;
   bool have_pilot_ = false;
   SteadyClock::time_point last_pilot_at_{};
   std::string pilot_source_;

@@ -59,6 +59,9 @@ class CsvRecorder {
   std::chrono::steady_clock::time_point last_flush_;
 };
 
+// A CSV line of finite numbers separated by commas and nothing else, into `out`; false if not.
+bool parse_csv_numbers(const std::string& line, std::vector<double>& out);
+
 // The controls a run flew, read back from its controls.csv (controls.source: replay): every
 // step from 0 in order, values exact (17 digits). ConfigError naming the file and line for
 // anything else.

@@ -54,6 +54,7 @@ struct Scenario {
   // controls.scas: the controls read the airframe state of each step (rate feedback), so the
   // controls of step k wait for the airframe state of step k.
   bool scas = false;
+  double stale_input_s = 0.5;      // controls.stale_input_s (live controls)
   std::string trim_type = "none";  // bo105: "free_flight", "wind_tunnel" (in process) or "none"
   int trim_max_iterations = 25;    // free-flight trim: Newton iterations before giving up
   bool derivatives = false;        // bo105 with trim: stability and control derivatives

@@ -219,16 +219,6 @@ airframe::AirframeParams airframe_params(const Scenario& s) {
 }
 
 namespace {
-std::unique_ptr<ControlsModel> make_open_loop_controls(const Scenario& s);
-}
-
-std::unique_ptr<ControlsModel> make_controls_model(const Scenario& s) {
-  auto c = make_open_loop_controls(s);
-  if (!s.scas) return c;
-  return std::make_unique<ScasControls>(std::move(c), load_scas(aircraft_file(s)));
-}
-
-namespace {
 std::unique_ptr<ControlsModel> make_open_loop_controls(const Scenario& s) {
   const YamlFields top(s.root, s.file);
   ControlSchedule sched;
@@ -260,6 +250,12 @@ std::unique_ptr<ControlsModel> make_open_loop_controls(const Scenario& s) {
   return std::make_unique<ScheduledControls>(std::move(sched));
 }
 }  // namespace
+
+std::unique_ptr<ControlsModel> make_controls_model(const Scenario& s) {
+  auto c = make_open_loop_controls(s);
+  if (!s.scas) return c;
+  return std::make_unique<ScasControls>(std::move(c), load_scas(aircraft_file(s)));
+}
 
 std::unique_ptr<RotorModel> make_rotor_model(const Scenario& s) {
   if (s.system == "verification_two_mass") return make_two_mass_rotor(parse_two_mass(s));

@@ -38,7 +38,8 @@ ControlTravel load_control_travel(const std::string& aircraft_file) {
                       "missing: live controls need the aircraft's control travel (centre, "
                       "collective_deg, longitudinal_deg, lateral_deg, pedals_deg)");
   const YamlFields c = top.child("controls");
-  c.only_keys({"centre", "collective_deg", "longitudinal_deg", "lateral_deg", "pedals_deg", "scas"});
+  c.only_keys(
+      {"centre", "collective_deg", "longitudinal_deg", "lateral_deg", "pedals_deg", "scas"});
   ControlTravel t;
   // The ranges are those of controls.trim in a scenario.
   t.centre_on_trim = c.choice("centre", {"trim", "absolute"}) == "trim";

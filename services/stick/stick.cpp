@@ -2,13 +2,12 @@
 
 #include <fmt/format.h>
 
-#include <cerrno>
 #include <cmath>
-#include <cstdlib>
 #include <fstream>
 
 #include "heliflex/errors.hpp"
 #include "heliflex/pilot_controls.hpp"
+#include "heliflex/recorder.hpp"
 #include "heliflex/yaml_fields.hpp"
 
 namespace heliflex::stick {
@@ -25,19 +24,8 @@ std::vector<ScriptRow> load_script(const std::string& file) {
     if (line.empty() || line[0] == '#') continue;
     const std::string where = "line " + std::to_string(n);
     std::vector<double> v;
-    const char* p = line.c_str();
-    while (true) {
-      char* end = nullptr;
-      errno = 0;
-      const double x = std::strtod(p, &end);
-      if (end == p || errno != 0 || !std::isfinite(x))
-        throw ConfigError(file, where, "expected finite numbers separated by commas");
-      v.push_back(x);
-      if (*end == 0) break;
-      if (*end != ',')
-        throw ConfigError(file, where, "expected finite numbers separated by commas");
-      p = end + 1;
-    }
+    if (!parse_csv_numbers(line, v))
+      throw ConfigError(file, where, "expected finite numbers separated by commas");
     if (v.size() != 5 && v.size() != 7)
       throw ConfigError(file, where,
                         fmt::format("{} columns; expected 5 (t_s, collective, longitudinal, "

@@ -6,7 +6,6 @@
 //   pilot_latency_bench --domain D [--changes N] [--period-s P] [--wait-s W]
 // Start it beside a live run on domain D (tests/bench/pilot_latency.sh does both).
 #include <CLI/CLI.hpp>
-#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -17,6 +16,7 @@
 #include "heliflex/dds/node.hpp"
 #include "heliflex/dds/service_base.hpp"
 #include "heliflex/errors.hpp"
+#include "heliflex/report.hpp"
 
 using namespace heliflex;
 using namespace heliflex::dds;
@@ -31,18 +31,12 @@ double seconds(const eprosima::fastrtps::rtps::Time_t& t) {
 }
 
 struct Change {
-  double written = 0;    // s, first write of the new position
-  double theta0 = NAN;   // rad flown before
-  long long step = -1;   // first ControlInputs step with the new collective
-  double controls = 0;   // s, its reception
-  double airframe = 0;   // s, reception of AirframeState step + 1
+  double written = 0;   // s, first write of the new position
+  double theta0 = NAN;  // rad flown before
+  long long step = -1;  // first ControlInputs step with the new collective
+  double controls = 0;  // s, its reception
+  double airframe = 0;  // s, reception of AirframeState step + 1
 };
-
-double percentile(std::vector<double> v, double p) {
-  if (v.empty()) return NAN;
-  std::sort(v.begin(), v.end());
-  return v[std::min(v.size() - 1, static_cast<std::size_t>(p * static_cast<double>(v.size())))];
-}
 
 }  // namespace
 
@@ -68,8 +62,8 @@ int main(int argc, char** argv) {
   const double t_wait = now_s();
   while (w.matched() == 0) {
     if (g_stop_requested || now_s() - t_wait > wait_s) {
-      std::fprintf(stderr, "no live run's controls on domain %d within %.0f s\n",
-                   cli.dds.domain_id, wait_s);
+      std::fprintf(stderr, "no live run's controls on domain %d within %.0f s\n", cli.dds.domain_id,
+                   wait_s);
       return exit_code::kPeerFault;
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
@@ -111,7 +105,8 @@ int main(int argc, char** argv) {
     while (ar->take_next_sample(&am, &info) == ReturnCode_t::RETCODE_OK) {
       if (!info.valid_data) continue;
       airframe_seen.emplace_back(am.step(), seconds(info.reception_timestamp));
-      if (airframe_seen.size() > 4096) airframe_seen.erase(airframe_seen.begin(), airframe_seen.begin() + 2048);
+      if (airframe_seen.size() > 4096)
+        airframe_seen.erase(airframe_seen.begin(), airframe_seen.begin() + 2048);
     }
     if (cur.step >= 0) {
       for (const auto& [k, r] : airframe_seen)
@@ -128,16 +123,18 @@ int main(int argc, char** argv) {
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(4));  // a 250 Hz stick
   }
+  // latency_stats (report.hpp) takes microseconds: the ms values below are its output / 1e3.
   std::vector<double> lc, la;
   for (const auto& c : done) {
-    lc.push_back(1e3 * (c.controls - c.written));
-    la.push_back(1e3 * (c.airframe - c.written));
+    lc.push_back(1e6 * (c.controls - c.written));
+    la.push_back(1e6 * (c.airframe - c.written));
   }
+  const LatencyStats sc = latency_stats(lc), sa = latency_stats(la);
   std::printf("pilot input latency over %zu changes (ms)\n", done.size());
   std::printf("| from the PilotInput write to | p50 | p99 | max |\n|---|---|---|---|\n");
-  std::printf("| the ControlInputs that fly it | %.2f | %.2f | %.2f |\n", percentile(lc, 0.5),
-              percentile(lc, 0.99), percentile(lc, 1.0));
-  std::printf("| the AirframeState computed with them | %.2f | %.2f | %.2f |\n",
-              percentile(la, 0.5), percentile(la, 0.99), percentile(la, 1.0));
+  std::printf("| the ControlInputs that fly it | %.2f | %.2f | %.2f |\n", sc.median_us / 1e3,
+              sc.p99_us / 1e3, sc.max_us / 1e3);
+  std::printf("| the AirframeState computed with them | %.2f | %.2f | %.2f |\n", sa.median_us / 1e3,
+              sa.p99_us / 1e3, sa.max_us / 1e3);
   return exit_code::kOk;
 }

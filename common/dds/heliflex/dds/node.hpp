@@ -49,10 +49,10 @@ inline constexpr const char* kRepairRotorLoads = "heliflex/repair/RotorLoads";
 
 // QoS classes of the contract.
 enum class QosClass {
-  kState,  // RELIABLE, TRANSIENT_LOCAL, KEEP_LAST 1 per instance: config, status, results
-  kGrant,  // RELIABLE, VOLATILE, KEEP_LAST 4: step grants
-  kData,   // RELIABLE, VOLATILE, KEEP_LAST 1024: lockstep data (writers never block)
-  kTrim,   // RELIABLE, VOLATILE, KEEP_LAST 16: trim requests and evaluations
+  kState,   // RELIABLE, TRANSIENT_LOCAL, KEEP_LAST 1 per instance: config, status, results
+  kGrant,   // RELIABLE, VOLATILE, KEEP_LAST 4: step grants
+  kData,    // RELIABLE, VOLATILE, KEEP_LAST 1024: lockstep data (writers never block)
+  kTrim,    // RELIABLE, VOLATILE, KEEP_LAST 16: trim requests and evaluations
   kRepair,  // RELIABLE, VOLATILE, KEEP_LAST 16: step-input re-requests and their answers
   kPilot    // RELIABLE, VOLATILE, KEEP_LAST 1: the pilot's newest controls (not stepped)
 };
