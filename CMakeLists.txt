@@ -13,7 +13,20 @@ if(CCACHE_PROGRAM)
   set(CMAKE_CXX_COMPILER_LAUNCHER ${CCACHE_PROGRAM})
 endif()
 
+# Tests, benchmarks and fuzzers are options: an embedding project needs none of their tools.
+# deploy/test.sh turns them on.
+option(HELIFLEX_BUILD_TESTS "unit, validation and integration tests (GoogleTest)" OFF)
+option(HELIFLEX_BUILD_BENCHMARKS "benchmarks (Google Benchmark)" OFF)
+option(HELIFLEX_BUILD_FUZZERS "libFuzzer targets of the parsers (clang)" OFF)
+option(BUILD_SHARED_LIBS "build heliflex's libraries shared" ON)
+
+include(GNUInstallDirs)
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
+set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+# Installed programs and libraries find heliflex's libraries beside them.
+set(CMAKE_INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 
 find_package(fastcdr REQUIRED)
 find_package(fastrtps REQUIRED)
@@ -22,12 +35,25 @@ find_package(spdlog REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json REQUIRED)
-find_package(GTest REQUIRED)
-find_package(benchmark REQUIRED)
+if(HELIFLEX_BUILD_TESTS)
+  find_package(GTest REQUIRED)
+endif()
+if(HELIFLEX_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+endif()
 find_program(FASTDDSGEN fastddsgen REQUIRED)
 
-# Warnings for our own code only (generated code gets its own, quieter target).
-set(HELIFLEX_WARNINGS -Wall -Wextra -Wpedantic)
+# Warnings for our own code only (generated code gets its own, quieter target). Calls within a
+# shared library are not interposable (as in a static build: inlining across functions stays).
+set(HELIFLEX_WARNINGS -Wall -Wextra -Wpedantic -fno-semantic-interposition)
+
+# The data in a build tree where the programs look for them (heliflex/data_dir.hpp):
+# build/share/heliflex/* are links into deploy/ and idl/; an install copies them.
+file(MAKE_DIRECTORY ${CMAKE_BINARY_DIR}/share/heliflex)
+foreach(d aircraft airfoils profiles scenarios sticks)
+  file(CREATE_LINK ${CMAKE_SOURCE_DIR}/deploy/${d} ${CMAKE_BINARY_DIR}/share/heliflex/${d} SYMBOLIC)
+endforeach()
+file(CREATE_LINK ${CMAKE_SOURCE_DIR}/idl ${CMAKE_BINARY_DIR}/share/heliflex/idl SYMBOLIC)
 
 # ---- build id (git describe, dirty flag) for --version and report.json, at every build ----
 set(HELIFLEX_BUILD_ID_HEADER ${CMAKE_BINARY_DIR}/generated/build_id/heliflex_build_id.hpp)
@@ -57,6 +83,11 @@ set_target_properties(heliflex_idl PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 add_subdirectory(common)
 add_subdirectory(services)
+add_subdirectory(tests/support)
 
-enable_testing()
-add_subdirectory(tests)
+if(HELIFLEX_BUILD_TESTS OR HELIFLEX_BUILD_BENCHMARKS OR HELIFLEX_BUILD_FUZZERS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+
+include(cmake/install.cmake)

@@ -1,15 +1,19 @@
 # heliflex_core: pure model-side code (no DDS): config, models, harness, recording, reports.
-add_library(heliflex_core STATIC
+add_library(heliflex_core
   yaml_fields.cpp scenario.cpp control_schedule.cpp two_mass.cpp recorder.cpp report.cpp
-  atmosphere.cpp build_id.cpp)
-target_include_directories(heliflex_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+  atmosphere.cpp build_id.cpp schema.cpp config_schemas.cpp
+  data_dir.cpp shm_files.cpp)
+target_include_directories(heliflex_core PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_include_directories(heliflex_core PRIVATE ${CMAKE_BINARY_DIR}/generated/build_id)
 add_dependencies(heliflex_core heliflex_build_id)
-target_link_libraries(heliflex_core PUBLIC yaml-cpp spdlog::spdlog nlohmann_json::nlohmann_json Eigen3::Eigen)
+target_link_libraries(heliflex_core PUBLIC yaml-cpp spdlog::spdlog nlohmann_json::nlohmann_json Eigen3::Eigen
+  PRIVATE ${CMAKE_DL_LIBS})
+set_target_properties(heliflex_core PROPERTIES EXPORT_NAME core)
 target_compile_options(heliflex_core PRIVATE ${HELIFLEX_WARNINGS})
 
 # heliflex_dds: participant, QoS, typed endpoints, service shells.
-add_library(heliflex_dds STATIC dds/node.cpp dds/convert.cpp dds/service_base.cpp dds/role_service.cpp)
+add_library(heliflex_dds dds/node.cpp dds/convert.cpp dds/service_base.cpp dds/role_service.cpp)
 target_include_directories(heliflex_dds PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/dds)
 # OpenSSL (libssl-dev, already a dependency of Fast DDS security): certificates are checked
 # before Fast DDS sees them, so that a refusal names the file and the reason.

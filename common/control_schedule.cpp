@@ -28,10 +28,10 @@ double input_shape_value(InputShape shape, double t, double start, double w) {
 }
 
 ControlSchedule parse_control_schedule(const YamlFields& c) {
-  c.only_keys({"source", "trim", "inputs", "stale_input_s", "replay_file", "scas"});
+  c.only_keys();
   ControlSchedule s;
   constexpr double kDeg = std::numbers::pi / 180.0;
-  const std::string source = c.choice("source", {"schedule", "live", "replay"}, "schedule");
+  const std::string source = c.choice("source");
   s.source = source == "live"     ? ControlSource::kLive
              : source == "replay" ? ControlSource::kReplay
                                   : ControlSource::kSchedule;
@@ -40,10 +40,10 @@ ControlSchedule parse_control_schedule(const YamlFields& c) {
                       "scheduled inputs only with source: schedule (this is " + source + ")");
   if (c.has("stale_input_s") && s.source != ControlSource::kLive)
     throw ConfigError(c.file(), c.path("stale_input_s"), "only with source: live");
-  if (s.source == ControlSource::kLive) s.stale_input_s = c.number("stale_input_s", 0.01, 60, 0.5);
+  if (s.source == ControlSource::kLive) s.stale_input_s = c.number("stale_input_s");
   if (c.has("replay_file") && s.source != ControlSource::kReplay)
     throw ConfigError(c.file(), c.path("replay_file"), "only with source: replay");
-  s.scas = c.boolean("scas", false);
+  s.scas = c.boolean("scas");
   if (s.scas && s.source == ControlSource::kReplay)
     throw ConfigError(c.file(), c.path("scas"),
                       "not with source: replay (the recorded controls have the SCAS in them)");
@@ -53,44 +53,42 @@ ControlSchedule parse_control_schedule(const YamlFields& c) {
       throw ConfigError(c.file(), c.path("replay_file"), "must name a controls.csv");
   }
   if (const auto t = c.optional_child("trim")) {
-    t->only_keys({"theta0_deg", "theta1s_deg", "theta1c_deg", "theta0tr_deg", "aux0", "aux1",
-                  "aux2", "aux3"});
-    s.trim.theta0 = t->number("theta0_deg", -10, 30, 0) * kDeg;
-    s.trim.theta1s = t->number("theta1s_deg", -20, 20, 0) * kDeg;
-    s.trim.theta1c = t->number("theta1c_deg", -20, 20, 0) * kDeg;
-    s.trim.theta0tr = t->number("theta0tr_deg", -30, 30, 0) * kDeg;
-    for (int i = 0; i < 4; ++i) s.trim.aux[i] = t->number("aux" + std::to_string(i), -1e9, 1e9, 0);
+    t->only_keys();
+    s.trim.theta0 = t->number("theta0_deg") * kDeg;
+    s.trim.theta1s = t->number("theta1s_deg") * kDeg;
+    s.trim.theta1c = t->number("theta1c_deg") * kDeg;
+    s.trim.theta0tr = t->number("theta0tr_deg") * kDeg;
+    for (int i = 0; i < 4; ++i) s.trim.aux[i] = t->number("aux" + std::to_string(i));
   }
   if (c.has("inputs")) {
     for (const auto& in : c.list("inputs")) {
-      in.only_keys({"control", "shape", "start_s", "width_s", "amplitude_deg", "amplitude"});
+      in.only_keys();
       ControlInput u;
-      const std::string ch = in.choice(
-          "control", {"theta0", "theta1s", "theta1c", "theta0tr", "aux0", "aux1", "aux2", "aux3"});
+      const std::string ch = in.choice("control");
       const std::string names[] = {"theta0", "theta1s", "theta1c", "theta0tr",
                                    "aux0",   "aux1",    "aux2",    "aux3"};
       for (int i = 0; i < 8; ++i)
         if (ch == names[i]) u.channel = static_cast<ControlChannel>(i);
-      const std::string shape = in.choice("shape", {"step", "doublet", "3211", "pulse"});
+      const std::string shape = in.choice("shape");
       u.shape = shape == "step"      ? InputShape::kStep
                 : shape == "doublet" ? InputShape::kDoublet
                 : shape == "3211"    ? InputShape::k3211
                                      : InputShape::kPulse;
-      u.start_s = in.number("start_s", 0, 1e5);
-      u.width_s = in.number("width_s", 1e-3, 1e4, 1.0);
+      u.start_s = in.number("start_s");
+      u.width_s = in.number("width_s");
       const bool pitch = static_cast<int>(u.channel) < 4;
       if (pitch) {
         if (in.has("amplitude")) {
           throw ConfigError(in.file(), in.path("amplitude"),
                             "pitch channels take amplitude_deg (degrees, [-20, 20])");
         }
-        u.amplitude = in.number("amplitude_deg", -20, 20) * kDeg;
+        u.amplitude = in.number("amplitude_deg") * kDeg;
       } else {
         if (in.has("amplitude_deg")) {
           throw ConfigError(in.file(), in.path("amplitude_deg"),
                             "aux channels take amplitude (SI units, N)");
         }
-        u.amplitude = in.number("amplitude", -1e9, 1e9);
+        u.amplitude = in.number("amplitude");
       }
       s.inputs.push_back(u);
     }

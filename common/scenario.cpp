@@ -18,38 +18,37 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& name) {
   s.yaml_text = yaml_text;
   s.root = load_yaml_text(yaml_text, name);
   if (!s.root.IsMap()) throw ConfigError(name, "(document)", "must be a YAML map");
-  const YamlFields top(s.root, name);
-  top.only_keys({"name", "description", "system", "run", "deadlines", "verification", "aircraft",
-                 "flight", "fidelity", "trim", "derivatives", "manoeuvre", "controls"});
-  s.system = top.choice("system", {"verification_two_mass", "bo105"});
+  const YamlFields top(s.root, name, scenario_schema());
+  if (top.node()["manoeuvre"])
+    throw ConfigError(name, "manoeuvre",
+                      "not available in this build; use controls.inputs for scripted inputs");
+  top.only_keys();
+  s.system = top.choice("system");
   // Keys of the helicopter scenarios are refused for the verification system rather than
   // silently ignored.
   if (s.system == "verification_two_mass") {
-    for (const char* k : {"aircraft", "flight", "fidelity", "trim", "derivatives", "manoeuvre"})
+    for (const char* k : {"aircraft", "flight", "fidelity", "trim", "derivatives"})
       if (top.has(k))
         throw ConfigError(name, k, "not used by system verification_two_mass (only by bo105)");
   }
   if (s.system == "bo105") {
     if (!top.has("aircraft"))
       throw ConfigError(name, "aircraft", "missing (an aircraft file, e.g. bo105.yaml)");
-    if (top.has("manoeuvre"))
-      throw ConfigError(name, "manoeuvre",
-                        "not available in this build; use controls.inputs for scripted inputs");
-    s.derivatives = top.boolean("derivatives", false);
+    s.derivatives = top.boolean("derivatives");
     if (const auto t = top.optional_child("trim")) {
-      s.trim_type = t->choice("type", {"free_flight", "wind_tunnel", "none"}, "none");
+      s.trim_type = t->choice("type");
       if (s.trim_type == "wind_tunnel") {
         t->only_keys({"type", "advance_ratio", "shaft_angle_deg", "thrust_coefficient",
                       "hub_moment_x_nm", "hub_moment_y_nm"});
         auto& w = s.wind_tunnel;
-        w.advance_ratio = t->number("advance_ratio", 0.0, 0.5);
-        w.shaft_angle = t->number("shaft_angle_deg", -20.0, 20.0) * 3.14159265358979323846 / 180;
-        w.thrust_coefficient = t->number("thrust_coefficient", 1e-4, 0.02);
-        w.hub_moment_x = t->number("hub_moment_x_nm", -1e5, 1e5, 0.0);
-        w.hub_moment_y = t->number("hub_moment_y_nm", -1e5, 1e5, 0.0);
+        w.advance_ratio = t->number("advance_ratio");
+        w.shaft_angle = t->number("shaft_angle_deg") * 3.14159265358979323846 / 180;
+        w.thrust_coefficient = t->number("thrust_coefficient");
+        w.hub_moment_x = t->number("hub_moment_x_nm");
+        w.hub_moment_y = t->number("hub_moment_y_nm");
       } else {
         t->only_keys({"type", "max_iterations"});
-        s.trim_max_iterations = static_cast<int>(t->integer("max_iterations", 1, 200, 25));
+        s.trim_max_iterations = static_cast<int>(t->integer("max_iterations"));
       }
     }
     if (s.derivatives && s.trim_type != "free_flight")
@@ -59,42 +58,38 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& name) {
   }
 
   const YamlFields run = top.child("run");
-  run.only_keys({"dt_s", "duration_s", "pacing", "real_time_factor", "window_steps", "max_lag_s",
-                 "require_monitors"});
-  s.dt_s = run.number("dt_s", 1e-5, 0.1);
-  s.duration_s = run.number("duration_s", 0.0, 1e5);
+  run.only_keys();
+  s.dt_s = run.number("dt_s");
+  s.duration_s = run.number("duration_s");
   const double steps = std::round(s.duration_s / s.dt_s);
   if (steps < 1 || steps > 1e9) {
     throw ConfigError(name, "run.duration_s", "must give between 1 and 1e9 steps of run.dt_s");
   }
   s.n_steps = static_cast<long long>(steps);
-  s.window_steps = static_cast<int>(run.integer("window_steps", 1, 64, 16));
-  s.require_monitors =
-      static_cast<int>(run.integer("require_monitors", 0, kMaxRequiredMonitors, 0));
-  const std::string pacing =
-      run.choice("pacing", {"as_fast_as_possible", "real_time", "factor"}, "as_fast_as_possible");
+  s.window_steps = static_cast<int>(run.integer("window_steps"));
+  s.require_monitors = static_cast<int>(run.integer("require_monitors"));
+  const std::string pacing = run.choice("pacing");
   if (pacing == "real_time") {
     s.pacing.mode = PacingMode::kRealTime;
     s.pacing.real_time_factor = 1.0;
   } else if (pacing == "factor") {
     s.pacing.mode = PacingMode::kFactor;
-    s.pacing.real_time_factor = run.number("real_time_factor", 1e-3, 1e3);
+    s.pacing.real_time_factor = run.number("real_time_factor");
   }
   if (run.has("max_lag_s")) {
     if (s.pacing.mode == PacingMode::kAsFastAsPossible)
       throw ConfigError(name, "run.max_lag_s",
                         "applies to paced runs only: set run.pacing to real_time or factor");
-    s.pacing.max_lag_s = run.number("max_lag_s", 0.001, 3600);
+    s.pacing.max_lag_s = run.number("max_lag_s");
   }
 
   if (const auto d = top.optional_child("deadlines")) {
-    d->only_keys({"discovery_s", "configure_s", "step_s", "liveliness_s", "trim_evaluation_s"});
-    s.deadlines.discovery_s = d->number("discovery_s", 0.1, 600, s.deadlines.discovery_s);
-    s.deadlines.configure_s = d->number("configure_s", 0.1, 600, s.deadlines.configure_s);
-    s.deadlines.step_s = d->number("step_s", 0.2, 600, s.deadlines.step_s);
-    s.deadlines.liveliness_s = d->number("liveliness_s", 0.3, 600, s.deadlines.liveliness_s);
-    s.deadlines.trim_evaluation_s =
-        d->number("trim_evaluation_s", 0.5, 3600, s.deadlines.trim_evaluation_s);
+    d->only_keys();
+    s.deadlines.discovery_s = d->number("discovery_s");
+    s.deadlines.configure_s = d->number("configure_s");
+    s.deadlines.step_s = d->number("step_s");
+    s.deadlines.liveliness_s = d->number("liveliness_s");
+    s.deadlines.trim_evaluation_s = d->number("trim_evaluation_s");
   }
   if (const auto c = top.optional_child("controls")) {
     const ControlSchedule cs = parse_control_schedule(*c);

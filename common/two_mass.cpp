@@ -8,16 +8,16 @@ namespace heliflex {
 
 TwoMassParams parse_two_mass(const Scenario& s) {
   TwoMassParams p;
-  const YamlFields top(s.root, s.file);
+  const YamlFields top(s.root, s.file, scenario_schema());
   const YamlFields v = top.child("verification");
-  v.only_keys({"mass1_kg", "mass2_kg", "stiffness_n_m", "x1_m", "v1_m_s", "x2_m", "v2_m_s"});
-  p.mass1_kg = v.number("mass1_kg", 1e-3, 1e6);
-  p.mass2_kg = v.number("mass2_kg", 1e-3, 1e6);
-  p.stiffness_n_m = v.number("stiffness_n_m", 0, 1e9);
-  p.x1_m = v.number("x1_m", -1e3, 1e3, 0);
-  p.v1_m_s = v.number("v1_m_s", -1e3, 1e3, 0);
-  p.x2_m = v.number("x2_m", -1e3, 1e3, 0);
-  p.v2_m_s = v.number("v2_m_s", -1e3, 1e3, 0);
+  v.only_keys();
+  p.mass1_kg = v.number("mass1_kg");
+  p.mass2_kg = v.number("mass2_kg");
+  p.stiffness_n_m = v.number("stiffness_n_m");
+  p.x1_m = v.number("x1_m");
+  p.v1_m_s = v.number("v1_m_s");
+  p.x2_m = v.number("x2_m");
+  p.v2_m_s = v.number("v2_m_s");
   return p;
 }
 

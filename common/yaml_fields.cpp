@@ -5,32 +5,45 @@
 #include <sstream>
 
 #include "heliflex/errors.hpp"
+#include "heliflex/schema_values.hpp"
 
 namespace heliflex {
-namespace {
-std::string range_text(double lo, double hi) {
-  std::ostringstream s;
-  s << "[" << lo << ", " << hi << "]";
-  return s.str();
+
+const SchemaKey& YamlFields::key_of(const std::string& key, KeyType type) const {
+  const SchemaKey& k = schema_->at(path(key));
+  if (k.type != type)
+    throw std::logic_error("the " + schema_->file_type() + " schema's " + k.path +
+                           " is not read as declared (a parser bug)");
+  return k;
 }
-}  // namespace
+
+void YamlFields::missing(const SchemaKey& k, const std::string& key) const {
+  const std::string allowed = k.allowed();
+  throw ConfigError(
+      file_, path(key),
+      allowed.empty() ? "missing (a string is required)" : "missing; allowed " + allowed);
+}
 
 bool YamlFields::has(const std::string& key) const {
+  if (const SchemaKey* k = schema_->find(path(key))) schema_->mark_read(k->path);
   return node_.IsMap() && node_[key] && !node_[key].IsNull();
 }
 
 YamlFields YamlFields::child(const std::string& key) const {
+  key_of(key, KeyType::kMap);
   if (!has(key)) throw ConfigError(file_, path(key), "missing (a map is required)");
   if (!node_[key].IsMap()) throw ConfigError(file_, path(key), "must be a map");
-  return YamlFields(node_[key], file_, path(key));
+  return YamlFields(node_[key], file_, *schema_, path(key));
 }
 
 std::optional<YamlFields> YamlFields::optional_child(const std::string& key) const {
+  key_of(key, KeyType::kMap);
   if (!has(key)) return std::nullopt;
   return child(key);
 }
 
 std::vector<YamlFields> YamlFields::list(const std::string& key) const {
+  key_of(key, KeyType::kList);
   if (!has(key)) throw ConfigError(file_, path(key), "missing (a list is required)");
   const YAML::Node seq = node_[key];
   if (!seq.IsSequence()) throw ConfigError(file_, path(key), "must be a list");
@@ -38,102 +51,61 @@ std::vector<YamlFields> YamlFields::list(const std::string& key) const {
   for (std::size_t i = 0; i < seq.size(); ++i) {
     const std::string p = path(key) + "[" + std::to_string(i) + "]";
     if (!seq[i].IsMap()) throw ConfigError(file_, p, "must be a map");
-    out.emplace_back(seq[i], file_, p);
+    out.emplace_back(seq[i], file_, *schema_, p);
   }
   return out;
 }
 
-double YamlFields::parse_number(const std::string& key, double lo, double hi) const {
-  const YAML::Node v = node_[key];
-  if (!v.IsScalar())
-    throw ConfigError(file_, path(key), "must be a number in " + range_text(lo, hi));
-  double x = 0.0;
-  try {
-    x = v.as<double>();
-  } catch (const YAML::Exception&) {
-    throw ConfigError(file_, path(key),
-                      "'" + v.Scalar() + "' is not a number; allowed " + range_text(lo, hi));
-  }
-  if (!std::isfinite(x) || x < lo || x > hi) {
-    std::ostringstream s;
-    s << "value " << v.Scalar() << " is out of range; allowed " << range_text(lo, hi);
-    throw ConfigError(file_, path(key), s.str());
-  }
-  return x;
+double YamlFields::number(const std::string& key) const {
+  const SchemaKey& k = key_of(key, KeyType::kNumber);
+  if (has(key)) return schema_number(k, node_[key], file_, path(key));
+  if (!k.default_number) missing(k, key);
+  return *k.default_number;
 }
 
-double YamlFields::number(const std::string& key, double lo, double hi) const {
-  if (!has(key)) throw ConfigError(file_, path(key), "missing; allowed " + range_text(lo, hi));
-  return parse_number(key, lo, hi);
+long long YamlFields::integer(const std::string& key) const {
+  const SchemaKey& k = key_of(key, KeyType::kInteger);
+  if (has(key)) return schema_integer(k, node_[key], file_, path(key));
+  if (!k.default_number) missing(k, key);
+  return static_cast<long long>(*k.default_number);
 }
 
-double YamlFields::number(const std::string& key, double lo, double hi, double fallback) const {
-  return has(key) ? parse_number(key, lo, hi) : fallback;
-}
-
-long long YamlFields::integer(const std::string& key, long long lo, long long hi) const {
-  if (!has(key)) {
-    throw ConfigError(file_, path(key),
-                      "missing; allowed integers " + range_text(double(lo), double(hi)));
-  }
-  const YAML::Node v = node_[key];
-  long long x = 0;
-  try {
-    x = v.as<long long>();
-  } catch (const YAML::Exception&) {
-    throw ConfigError(file_, path(key),
-                      "'" + (v.IsScalar() ? v.Scalar() : std::string("?")) +
-                          "' is not an integer; allowed " + range_text(double(lo), double(hi)));
-  }
-  if (x < lo || x > hi) {
-    throw ConfigError(file_, path(key),
-                      "value " + std::to_string(x) + " is out of range; allowed " +
-                          range_text(double(lo), double(hi)));
-  }
-  return x;
-}
-
-long long YamlFields::integer(const std::string& key, long long lo, long long hi,
-                              long long fallback) const {
-  return has(key) ? integer(key, lo, hi) : fallback;
-}
-
-bool YamlFields::boolean(const std::string& key, bool fallback) const {
-  if (!has(key)) return fallback;
-  try {
-    return node_[key].as<bool>();
-  } catch (const YAML::Exception&) {
-    throw ConfigError(file_, path(key), "must be true or false");
-  }
+bool YamlFields::boolean(const std::string& key) const {
+  const SchemaKey& k = key_of(key, KeyType::kBoolean);
+  if (has(key)) return schema_boolean(k, node_[key], file_, path(key));
+  if (!k.default_bool) missing(k, key);
+  return *k.default_bool;
 }
 
 std::string YamlFields::text(const std::string& key) const {
-  if (!has(key)) throw ConfigError(file_, path(key), "missing (a string is required)");
-  if (!node_[key].IsScalar()) throw ConfigError(file_, path(key), "must be a string");
-  return node_[key].Scalar();
+  const SchemaKey& k = key_of(key, KeyType::kText);
+  if (has(key)) return schema_text(k, node_[key], file_, path(key));
+  if (!k.default_text) missing(k, key);
+  return *k.default_text;
 }
 
-std::string YamlFields::text(const std::string& key, const std::string& fallback) const {
-  return has(key) ? text(key) : fallback;
+std::string YamlFields::choice(const std::string& key) const {
+  const SchemaKey& k = key_of(key, KeyType::kChoice);
+  if (has(key)) return schema_choice(k, node_[key], file_, path(key));
+  if (!k.default_text) missing(k, key);
+  return *k.default_text;
 }
 
-std::string YamlFields::choice(const std::string& key, const std::vector<std::string>& allowed,
-                               const std::string& fallback) const {
-  if (!has(key)) return fallback;
-  return choice(key, allowed);
+std::vector<double> YamlFields::numbers(const std::string& key) const {
+  const SchemaKey& k = key_of(key, KeyType::kNumberList);
+  if (!has(key)) missing(k, key);
+  return schema_numbers(k, node_[key], file_, path(key));
 }
 
-std::string YamlFields::choice(const std::string& key,
-                               const std::vector<std::string>& allowed) const {
-  const std::string v = text(key);
-  for (const auto& a : allowed)
-    if (a == v) return v;
-  std::string list;
-  for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
-  throw ConfigError(file_, path(key), "'" + v + "' is not allowed; one of: " + list);
+void YamlFields::only_keys() const {
+  only_keys(schema_->children(Schema::normalize(prefix_)));
 }
 
 void YamlFields::only_keys(const std::vector<std::string>& known) const {
+  for (const auto& n : known)
+    if (!schema_->find(path(n)))
+      throw std::logic_error("the " + schema_->file_type() + " schema has no key " +
+                             Schema::normalize(path(n)));
   if (!node_.IsMap()) return;
   for (const auto& kv : node_) {
     // A key that is not a plain scalar ("? [a, b]: ..." or "? {a: 1}: ...") names nothing.

@@ -6,15 +6,15 @@
 #   deploy/run.sh [SCENARIO] [--domain N] [--profile FILE.xml] [--pin] [--realtime] [--secure [DIR]]
 #                 [--pilot SCRIPT.csv | --pilot stick[:DEVICE]]
 #
-# --secure: DDS Security on (authentication, access control, encryption; README "Security")
+# --secure: DDS Security on (authentication, access control, encryption; deploy/README.md "Security")
 # with the identities in DIR (default deploy/security/generated, made by
 # deploy/security/make-certs.sh when it does not exist yet).
 # --pin: rotor and airframe (the step's critical path) on CPU 0, the other processes on CPU 1
-# (no cross-CPU wake-ups on the critical path; README "Lockstep cost with the Bo 105").
+# (no cross-CPU wake-ups on the critical path; docs/DESIGN.md §3 "Lockstep cost with the Bo 105").
 # --realtime: rotor, airframe and controls at SCHED_FIFO 50, the supervisor at 40, memory locked
 # (needs root or CAP_SYS_NICE; refused, the run goes on at normal priority with a warning).
 # --pilot: for a scenario with controls.source: live, starts heliflex-stick beside the run:
-# playing a stick script (CSV, README "Live controls"), or reading a joystick (DEVICE: its index
+# playing a stick script (CSV, deploy/README.md "Live controls"), or reading a joystick (DEVICE: its index
 # or part of its name, default 0); stopped when the run ends. Without it, start heliflex-stick
 # yourself on the same domain.
 # Environment: HELIFLEX_DOMAIN_ID (default 0); HELIFLEX_NO_BUILD=1 skips the build step.
@@ -110,7 +110,7 @@ cpu() {  # taskset prefix for --pin
 # With security, processes start 0.75 s apart: Fast DDS 2.9.1 leaves the handshake of a
 # participant pair stuck now and then when both participants come up at the same moment
 # (measured under CPU load: 5 of 25 start-ups at once failed, 0 of 30 spaced 0.5 s apart;
-# README "Security").
+# deploy/README.md "Security").
 space() { if [ -n "$secure_dir" ]; then sleep 0.75; fi; }
 # One start of every process; sets run_id, out, rc.
 start_run() {
@@ -147,7 +147,7 @@ out="$root/out/(not started)"
 for attempt in 1 2 3; do
   start_run "$attempt"
   # With security, Fast DDS 2.9.1 sometimes never completes the key exchange of some endpoints
-  # at start-up (README "Security"); the supervisor then ends the run at step -1. Start again
+  # at start-up (deploy/README.md "Security"); the supervisor then ends the run at step -1. Start again
   # (at most 3 times in all); any other failure is final.
   if [ "$rc" = 0 ] || [ -z "$secure_dir" ] || [ "$attempt" = 3 ] ||
     ! grep -q '"step": -1' "$out/report.json" 2>/dev/null; then

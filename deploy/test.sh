@@ -3,7 +3,8 @@
 # integration with real processes). Extra arguments go to ctest (e.g. -L unit).
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
-"$root/deploy/build.sh"
+HELIFLEX_CMAKE_ARGS="-DHELIFLEX_BUILD_TESTS=ON -DHELIFLEX_BUILD_BENCHMARKS=ON -DHELIFLEX_BUILD_FUZZERS=ON" \
+  "$root/deploy/build.sh"
 cd "$root/build"
 # A profile file in the environment or the working directory would change every process.
 unset FASTRTPS_DEFAULT_PROFILES_FILE HELIFLEX_PROFILE HELIFLEX_TRANSPORT HELIFLEX_DOMAIN_ID

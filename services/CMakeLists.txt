@@ -3,10 +3,11 @@ add_subdirectory(airframe)
 
 # heliflex_models: the model of each role for a scenario (models.hpp) and the in-process
 # harness; links every model library.
-add_library(heliflex_models STATIC models/models.cpp models/harness.cpp models/trim.cpp models/trim_report.cpp models/pilot_controls.cpp)
+add_library(heliflex_models models/models.cpp models/harness.cpp models/trim.cpp models/trim_report.cpp models/pilot_controls.cpp models/config_check.cpp)
 target_link_libraries(heliflex_models PUBLIC heliflex_core heliflex_rotor_model heliflex_airframe_model)
-target_include_directories(heliflex_models PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/models)
-target_compile_definitions(heliflex_models PRIVATE HELIFLEX_DEFAULT_DATA_DIR="${CMAKE_SOURCE_DIR}/deploy/aircraft")
+target_include_directories(heliflex_models PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/models> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+set_target_properties(heliflex_models PROPERTIES EXPORT_NAME models)
 target_compile_options(heliflex_models PRIVATE ${HELIFLEX_WARNINGS})
 foreach(svc supervisor controls monitor)
   add_executable(heliflex-${svc} ${svc}/main.cpp)
@@ -22,11 +23,10 @@ target_compile_options(heliflex-report PRIVATE ${HELIFLEX_WARNINGS})
 
 # heliflex-stick: a pilot on the domain (PilotInput from a joystick through SDL2, or a script).
 find_package(SDL2 REQUIRED)
-add_library(heliflex_stick STATIC stick/stick.cpp stick/stick_device.cpp)
+add_library(heliflex_stick stick/stick.cpp stick/stick_device.cpp)
 target_link_libraries(heliflex_stick PUBLIC heliflex_models SDL2::SDL2)
 target_include_directories(heliflex_stick PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/stick)
 target_compile_options(heliflex_stick PRIVATE ${HELIFLEX_WARNINGS})
 add_executable(heliflex-stick stick/main.cpp)
 target_link_libraries(heliflex-stick PRIVATE heliflex_stick heliflex_dds)
-target_compile_definitions(heliflex-stick PRIVATE HELIFLEX_STICKS_DIR="${CMAKE_SOURCE_DIR}/deploy/sticks")
 target_compile_options(heliflex-stick PRIVATE ${HELIFLEX_WARNINGS})

@@ -1,9 +1,12 @@
-include(GoogleTest)
 set(HELIFLEX_TEST_TMP ${CMAKE_BINARY_DIR}/test-tmp)
 file(MAKE_DIRECTORY ${HELIFLEX_TEST_TMP})
 
+if(HELIFLEX_BUILD_TESTS)
+include(GoogleTest)
+
 add_executable(unit_tests unit/config_test.cpp unit/controls_test.cpp unit/report_test.cpp
-  unit/blade_file_test.cpp unit/airfoil_table_test.cpp unit/multiblade_test.cpp)
+  unit/blade_file_test.cpp unit/airfoil_table_test.cpp unit/multiblade_test.cpp
+  unit/schema_test.cpp)
 target_link_libraries(unit_tests PRIVATE heliflex_models GTest::gtest_main)
 target_compile_definitions(unit_tests PRIVATE HELIFLEX_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 target_compile_options(unit_tests PRIVATE ${HELIFLEX_WARNINGS})
@@ -34,7 +37,8 @@ function(heliflex_process_tests target)
   target_compile_definitions(${target} PRIVATE
     HELIFLEX_BIN_DIR="${CMAKE_BINARY_DIR}/bin" HELIFLEX_TEST_TMP="${HELIFLEX_TEST_TMP}"
     HELIFLEX_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-  target_link_libraries(${target} PRIVATE heliflex_dds GTest::gtest_main nlohmann_json::nlohmann_json)
+  target_link_libraries(${target} PRIVATE heliflex_dds heliflex_testing GTest::gtest_main
+    nlohmann_json::nlohmann_json)
   target_compile_options(${target} PRIVATE ${HELIFLEX_WARNINGS})
   add_dependencies(${target} heliflex-supervisor heliflex-rotor heliflex-airframe
     heliflex-controls heliflex-monitor heliflex-sim heliflex-modes heliflex-probe
@@ -60,38 +64,6 @@ set_tests_properties(deploy.run_sh PROPERTIES LABELS integration TIMEOUT 180)
 heliflex_process_tests(security_tests integration/security_test.cpp)
 gtest_discover_tests(security_tests PROPERTIES LABELS integration TIMEOUT 240
   RUN_SERIAL ON)
-
-add_executable(lockstep_bench bench/lockstep_bench.cpp)
-target_include_directories(lockstep_bench PRIVATE support)
-target_compile_definitions(lockstep_bench PRIVATE HELIFLEX_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
-target_link_libraries(lockstep_bench PRIVATE heliflex_models heliflex_dds)
-target_compile_options(lockstep_bench PRIVATE ${HELIFLEX_WARNINGS})
-add_dependencies(lockstep_bench heliflex-supervisor heliflex-rotor heliflex-airframe heliflex-controls heliflex-monitor)
-
-add_executable(dds_pingpong_bench bench/dds_pingpong_bench.cpp)
-target_include_directories(dds_pingpong_bench PRIVATE support)
-target_compile_definitions(dds_pingpong_bench PRIVATE HELIFLEX_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
-target_link_libraries(dds_pingpong_bench PRIVATE heliflex_dds)
-target_compile_options(dds_pingpong_bench PRIVATE ${HELIFLEX_WARNINGS})
-
-add_executable(pilot_latency_bench bench/pilot_latency_bench.cpp)
-target_link_libraries(pilot_latency_bench PRIVATE heliflex_dds)
-target_compile_options(pilot_latency_bench PRIVATE ${HELIFLEX_WARNINGS})
-
-add_executable(modes_bench bench/modes_bench.cpp)
-target_compile_definitions(modes_bench PRIVATE HELIFLEX_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-target_link_libraries(modes_bench PRIVATE heliflex_rotor_model benchmark::benchmark)
-target_compile_options(modes_bench PRIVATE ${HELIFLEX_WARNINGS})
-
-add_executable(airframe_bench bench/airframe_bench.cpp)
-target_compile_definitions(airframe_bench PRIVATE HELIFLEX_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-target_link_libraries(airframe_bench PRIVATE heliflex_airframe_model benchmark::benchmark)
-target_compile_options(airframe_bench PRIVATE ${HELIFLEX_WARNINGS})
-
-add_executable(rotor_bench bench/rotor_bench.cpp)
-target_compile_definitions(rotor_bench PRIVATE HELIFLEX_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-target_link_libraries(rotor_bench PRIVATE heliflex_rotor_model)
-target_compile_options(rotor_bench PRIVATE ${HELIFLEX_WARNINGS})
 
 add_executable(alloc_tests unit/no_alloc_test.cpp)
 target_link_libraries(alloc_tests PRIVATE heliflex_models GTest::gtest_main)
@@ -124,10 +96,7 @@ else()
   message(STATUS "Cyclone DDS not found: the foreign-vendor reader tests are skipped")
 endif()
 
-# heliflex-probe: a foreign participant for the security and input-rejection tests.
-add_executable(heliflex-probe support/probe_main.cpp)
-target_link_libraries(heliflex-probe PRIVATE heliflex_dds nlohmann_json::nlohmann_json)
-target_compile_options(heliflex-probe PRIVATE ${HELIFLEX_WARNINGS})
+# heliflex-probe: tests/support/CMakeLists.txt (installed with the run fixture).
 
 # Multi-host tests: each process in its own network namespace (needs root; skipped otherwise).
 foreach(mode udp discovery-server secure link-down kill-host)
@@ -141,6 +110,49 @@ foreach(mode udp discovery-server secure link-down kill-host)
   endif()
 endforeach()
 
+# An outside CMake project against an installed heliflex: find_package(heliflex), a rotor
+# stepped, and a run fixture test (tests/consumer).
+add_test(NAME install.consumer
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer_test.sh ${CMAKE_BINARY_DIR}
+    ${CMAKE_CURRENT_SOURCE_DIR}/consumer ${HELIFLEX_TEST_TMP}/install.consumer 202)
+set_tests_properties(install.consumer PROPERTIES LABELS integration TIMEOUT 400)
+endif()
+
+if(HELIFLEX_BUILD_BENCHMARKS)
+add_executable(lockstep_bench bench/lockstep_bench.cpp)
+target_include_directories(lockstep_bench PRIVATE support)
+target_compile_definitions(lockstep_bench PRIVATE HELIFLEX_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
+target_link_libraries(lockstep_bench PRIVATE heliflex_models heliflex_dds)
+target_compile_options(lockstep_bench PRIVATE ${HELIFLEX_WARNINGS})
+add_dependencies(lockstep_bench heliflex-supervisor heliflex-rotor heliflex-airframe heliflex-controls heliflex-monitor)
+
+add_executable(dds_pingpong_bench bench/dds_pingpong_bench.cpp)
+target_include_directories(dds_pingpong_bench PRIVATE support)
+target_compile_definitions(dds_pingpong_bench PRIVATE HELIFLEX_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
+target_link_libraries(dds_pingpong_bench PRIVATE heliflex_dds)
+target_compile_options(dds_pingpong_bench PRIVATE ${HELIFLEX_WARNINGS})
+
+add_executable(pilot_latency_bench bench/pilot_latency_bench.cpp)
+target_link_libraries(pilot_latency_bench PRIVATE heliflex_dds)
+target_compile_options(pilot_latency_bench PRIVATE ${HELIFLEX_WARNINGS})
+
+add_executable(modes_bench bench/modes_bench.cpp)
+target_compile_definitions(modes_bench PRIVATE HELIFLEX_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+target_link_libraries(modes_bench PRIVATE heliflex_rotor_model benchmark::benchmark)
+target_compile_options(modes_bench PRIVATE ${HELIFLEX_WARNINGS})
+
+add_executable(airframe_bench bench/airframe_bench.cpp)
+target_compile_definitions(airframe_bench PRIVATE HELIFLEX_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+target_link_libraries(airframe_bench PRIVATE heliflex_airframe_model benchmark::benchmark)
+target_compile_options(airframe_bench PRIVATE ${HELIFLEX_WARNINGS})
+
+add_executable(rotor_bench bench/rotor_bench.cpp)
+target_compile_definitions(rotor_bench PRIVATE HELIFLEX_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+target_link_libraries(rotor_bench PRIVATE heliflex_rotor_model)
+target_compile_options(rotor_bench PRIVATE ${HELIFLEX_WARNINGS})
+endif()
+
+if(HELIFLEX_BUILD_FUZZERS)
 # Fuzz targets (tests/fuzz): a clang + libFuzzer build beside the main one, run for a bounded
 # time by ctest (label fuzz). deploy/setup.sh installs clang and libclang-rt-14-dev.
 find_program(CLANGXX NAMES clang++ clang++-14)
@@ -182,4 +194,5 @@ else()
                   "installs clang and libclang-rt-14-dev)")
   add_test(NAME fuzz.unavailable COMMAND sh -c "echo 'clang/libFuzzer missing: run deploy/setup.sh'; exit 77")
   set_tests_properties(fuzz.unavailable PROPERTIES LABELS fuzz SKIP_RETURN_CODE 77)
+endif()
 endif()

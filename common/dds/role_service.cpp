@@ -194,7 +194,7 @@ class RoleLoop {
       ws_.attach_condition(loads_in_->reader.condition());
       ws_.attach_condition(loads_in_->repair.condition());
     }
-    // Trim (DESIGN.md section 4): rotor and airframe answer held evaluations; the airframe
+    // Trim (docs/DESIGN.md §4): rotor and airframe answer held evaluations; the airframe
     // takes the rotor's answer; every service flies from the trim result.
     trim_result_r_.emplace(node_, topic::kTrimResult, QosClass::kState);
     ws_.attach_condition(trim_result_r_->condition());
@@ -684,7 +684,7 @@ class RoleLoop {
                       (during_trim ? "during the trim" : "at step " + std::to_string(next_k_)));
   }
 
-  // The trim phase (DESIGN.md section 4), after READY and before the first grant: the rotor
+  // The trim phase (docs/DESIGN.md §4), after READY and before the first grant: the rotor
   // answers each TrimPoint with its held march (RotorTrimHold), the airframe with the held state
   // under the rotor's answer (AirframeTrimHold), one evaluation at a time as the supervisor asks.
   // On the TrimResult every service turns to the flight from the trim, as heliflex-sim does
@@ -988,11 +988,12 @@ class RoleLoop {
 
 }  // namespace
 
-int run_role_service(Role role, int argc, char** argv) {
+int run_role_service(Role role, int argc, char** argv, void (*extra_options)(CLI::App&)) {
   const std::string name = role_name(role);
   CLI::App app{"heliflex " + name + " service: joins a run on the DDS domain and steps the " +
                name + " model in lockstep"};
   app.set_version_flag("--version", version_line());
+  if (extra_options) extra_options(app);
   CommonCli cli;
   cli.add(app);
   double wait_config_s = 60.0;

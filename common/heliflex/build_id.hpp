@@ -1,5 +1,5 @@
-// Which build a program is (README "Provenance"): `git describe --always --dirty` of the source
-// tree at build time ("unknown" outside a git checkout).
+// Which build a program is (deploy/README.md "Provenance"): `git describe --always --dirty` of the
+// source tree at build time ("unknown" outside a git checkout).
 #pragma once
 
 namespace heliflex {

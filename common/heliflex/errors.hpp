@@ -20,7 +20,7 @@ class ConfigError : public std::runtime_error {
   std::string key_;
 };
 
-// Documented process exit codes (README "Exit codes").
+// Documented process exit codes (deploy/README.md "Exit codes").
 namespace exit_code {
 inline constexpr int kOk = 0;
 inline constexpr int kInternal = 1;   // unexpected failure (bug, I/O error)

@@ -1,4 +1,4 @@
-// The three stepped roles of a run and their data dependencies (DESIGN.md section 3):
+// The three stepped roles of a run and their data dependencies (docs/DESIGN.md §3):
 //
 //   controls(k)  = Controls.inputs(k, t_k)                      no inputs from other models
 //                  (with controls.scas: and airframe(k), for rate feedback)

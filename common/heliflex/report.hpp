@@ -1,4 +1,4 @@
-// report.json of a run (README "Run folder"): status, error, services, timing.
+// report.json of a run (deploy/README.md "Run folder"): status, error, services, timing.
 #pragma once
 
 #include <nlohmann/json.hpp>

@@ -1,50 +1,59 @@
-// Validated access to YAML fields: every accessor names the file, the dotted key and the
-// allowed range in its error, and refuses non-finite numbers. Nothing is clamped silently.
+// Validated access to YAML fields by their schema (heliflex/schema.hpp): every accessor names the
+// file, the dotted key and the allowed range in its error, and refuses non-finite numbers.
+// Nothing is clamped silently.
 #pragma once
 
 #include <yaml-cpp/yaml.h>
 
-#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
+
+#include "heliflex/schema.hpp"
 
 namespace heliflex {
 
 class YamlFields {
  public:
-  YamlFields(YAML::Node node, std::string file, std::string prefix = "")
-      : node_(std::move(node)), file_(std::move(file)), prefix_(std::move(prefix)) {}
+  // `schema` gives every key's type, range and default (heliflex/schema.hpp); `prefix` is the
+  // dotted path of `node` in the file.
+  YamlFields(YAML::Node node, std::string file, const Schema& schema, std::string prefix = "")
+      : node_(std::move(node)),
+        file_(std::move(file)),
+        schema_(&schema),
+        prefix_(std::move(prefix)) {}
 
   bool has(const std::string& key) const;
   YamlFields child(const std::string& key) const;  // required map
   std::optional<YamlFields> optional_child(const std::string& key) const;
   std::vector<YamlFields> list(const std::string& key) const;  // required sequence of maps
 
-  double number(const std::string& key, double lo, double hi) const;
-  double number(const std::string& key, double lo, double hi, double fallback) const;
-  long long integer(const std::string& key, long long lo, long long hi) const;
-  long long integer(const std::string& key, long long lo, long long hi, long long fallback) const;
-  bool boolean(const std::string& key, bool fallback) const;
+  // Each reads the schema's range, choices and default for the key. Absent: the default; with
+  // none, a ConfigError "missing" naming what is allowed.
+  double number(const std::string& key) const;
+  long long integer(const std::string& key) const;
+  bool boolean(const std::string& key) const;
   std::string text(const std::string& key) const;
-  std::string text(const std::string& key, const std::string& fallback) const;
-  // One of `allowed`; the error lists them.
-  std::string choice(const std::string& key, const std::vector<std::string>& allowed,
-                     const std::string& fallback) const;
-  std::string choice(const std::string& key, const std::vector<std::string>& allowed) const;
-  // Rejects keys not in `known` (typos are errors, not silently ignored).
-  void only_keys(const std::vector<std::string>& known) const;
+  std::string choice(const std::string& key) const;
+  std::vector<double> numbers(const std::string& key) const;
+  // Rejects keys the schema does not have here (typos are errors, not silently ignored); the
+  // second form allows only `subset` of them (the keys of one case, e.g. one trim type).
+  void only_keys() const;
+  void only_keys(const std::vector<std::string>& subset) const;
 
   const std::string& file() const { return file_; }
   std::string path(const std::string& key) const {
     return prefix_.empty() ? key : prefix_ + "." + key;
   }
   const YAML::Node& node() const { return node_; }
+  const Schema& schema() const { return *schema_; }
 
  private:
-  double parse_number(const std::string& key, double lo, double hi) const;
+  const SchemaKey& key_of(const std::string& key, KeyType type) const;
+  [[noreturn]] void missing(const SchemaKey& k, const std::string& key) const;
   YAML::Node node_;
   std::string file_;
+  const Schema* schema_;
   std::string prefix_;
 };
 

@@ -56,7 +56,7 @@ rotor:
 # chosen to contain the flight-test trim from hover to 100 kt (bo105-flight-test-trim.csv:
 # theta0 12-14.5 deg at the root, theta1s 2 to -3.2 deg, theta1c 1.1-2.9 deg, theta0tr 2.6-10.6
 # deg) with room for manoeuvres. Signs follow the
-# rotor's convention (README "Live controls"): stick forward lowers theta1s (disc forward),
+# rotor's convention (deploy/README.md "Live controls"): stick forward lowers theta1s (disc forward),
 # stick right lowers theta1c (roll to starboard), right pedal lowers theta0tr (nose right).
 controls:
   centre: trim                        # stick centred, lever at mid travel = the trim

@@ -1,5 +1,5 @@
 # Fly the Bo 105 yourself: trimmed at 80 kt, then 60 s in real time with live controls from a
-# stick (heliflex-stick, a cockpit, any PilotInput writer; README "Live controls") and the
+# stick (heliflex-stick, a cockpit, any PilotInput writer; deploy/README.md "Live controls") and the
 # rate-damping SCAS engaged (its button on the stick switches it). At 3 modes and uniform
 # inflow: the model takes a fraction of each 2 ms step on a 2-core machine.
 #   deploy/run.sh deploy/scenarios/bo105-live.yaml --pilot stick          # a joystick

@@ -1,5 +1,5 @@
 # The main job (deploy/run.sh with no argument): the Bo 105 at 80 kt, the paper's results case.
-# 1. Free-flight trim, coordinated by the supervisor over DDS (DESIGN.md section 4): collective,
+# 1. Free-flight trim, coordinated by the supervisor over DDS (docs/DESIGN.md §4): collective,
 #    both cyclics, tail-rotor collective, pitch and roll for straight and level flight.
 # 2. Stability and control derivatives about the trim (the paper's Table 1; heliflex-report
 #    prints ours beside the paper's and the flight-test identifications).

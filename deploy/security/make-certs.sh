@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Creates everything DDS Security needs for a heliflex deployment (README "Security"):
+# Creates everything DDS Security needs for a heliflex deployment (deploy/README.md "Security"):
 #   OUT/ca/ca.pem, ca.key              a certificate authority (identity and permissions CA)
 #   OUT/governance.xml, governance.p7s  authenticated discovery, encrypted data and metadata,
 #                                       unauthenticated participants refused
@@ -170,13 +170,13 @@ cat >governance.xml <<'XML'
 XML
 sign governance.xml governance.p7s
 
-# Who writes and reads what: the README topic table.
+# Who writes and reads what: the topic table of idl/README.md.
 readable_all="RunConfig ServiceStatus StepGrant PilotInput ControlInputs AirframeState RotorLoads RotorState BladeLoads TrimPoint TrimEvaluation TrimResult RunSummary"
 identity supervisor
 permissions supervisor "RunConfig ServiceStatus StepGrant TrimPoint TrimResult RunSummary" \
   "ServiceStatus AirframeState TrimEvaluation"
 identity rotor
-# StepInputRequest and repair/*: a lost step input asked for again (README "Topics and QoS").
+# StepInputRequest and repair/*: a lost step input asked for again (idl/README.md "Topics and QoS").
 permissions rotor "ServiceStatus RotorLoads RotorState BladeLoads TrimEvaluation StepInputRequest repair/RotorLoads" \
   "RunConfig ServiceStatus StepGrant ControlInputs AirframeState TrimPoint TrimResult StepInputRequest repair/ControlInputs repair/AirframeState"
 identity airframe

@@ -1,5 +1,7 @@
-add_library(heliflex_airframe_model STATIC model/airframe.cpp model/aircraft_file.cpp model/airframe_role.cpp)
-target_include_directories(heliflex_airframe_model PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/model)
+add_library(heliflex_airframe_model model/airframe.cpp model/aircraft_file.cpp model/airframe_role.cpp)
+target_include_directories(heliflex_airframe_model PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/model> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+set_target_properties(heliflex_airframe_model PROPERTIES EXPORT_NAME airframe_model)
 target_link_libraries(heliflex_airframe_model PUBLIC heliflex_core Eigen3::Eigen)
 target_compile_options(heliflex_airframe_model PRIVATE ${HELIFLEX_WARNINGS})
 

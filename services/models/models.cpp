@@ -10,11 +10,13 @@
 #include "heliflex/airframe/airframe_role.hpp"
 #include "heliflex/bo105_system.hpp"
 #include "heliflex/control_schedule.hpp"
+#include "heliflex/data_dir.hpp"
 #include "heliflex/errors.hpp"
 #include "heliflex/pilot_controls.hpp"
 #include "heliflex/recorder.hpp"
 #include "heliflex/rotor/rotor_role.hpp"
 #include "heliflex/two_mass.hpp"
+#include "heliflex/yaml_fields.hpp"
 
 namespace heliflex {
 namespace {
@@ -90,63 +92,38 @@ class ScasControls final : public ControlsModel {
 
 }  // namespace
 
-// The aircraft file named in the scenario: as given if it exists, else in HELIFLEX_DATA_DIR,
-// else in the build's deploy/aircraft (each host resolves it itself: the scenario travels in
-// the run config, the files do not).
+// The aircraft file named in the scenario: as given if it exists, else in the data's aircraft/
+// (HELIFLEX_DATA_DIR or the installed tree's, heliflex/data_dir.hpp). Each host resolves it
+// itself: the scenario travels in the run config, the files do not.
 std::string aircraft_file(const Scenario& s) {
-  const YamlFields top(s.root, s.file);
+  const YamlFields top(s.root, s.file, scenario_schema());
   const std::string name = top.text("aircraft");
-  std::vector<std::filesystem::path> tried{name};
-  if (const char* d = std::getenv("HELIFLEX_DATA_DIR"))
-    tried.emplace_back(std::filesystem::path(d) / name);
-  tried.emplace_back(std::filesystem::path(HELIFLEX_DEFAULT_DATA_DIR) / name);
-  for (const auto& p : tried)
+  const std::filesystem::path dir = data_path("aircraft");
+  for (const auto& p : {std::filesystem::path(name), dir / name})
     if (std::filesystem::exists(p)) return p.string();
   throw ConfigError(s.file, "aircraft",
-                    "'" + name + "' not found (looked as given, in HELIFLEX_DATA_DIR and in " +
-                        HELIFLEX_DEFAULT_DATA_DIR + ")");
+                    "'" + name + "' not found (looked as given and in " + dir.string() +
+                        "; HELIFLEX_DATA_DIR sets the data folder)");
 }
 
 rotor::RotorFidelity rotor_fidelity(const Scenario& s) {
-  const YamlFields top(s.root, s.file);
+  const YamlFields top(s.root, s.file, scenario_schema());
   rotor::RotorFidelity f;
   if (const auto fd = top.optional_child("fidelity")) {
-    fd->only_keys({"modes_per_dof", "elements", "inflow_states", "inflow_harmonics",
-                   "inflow_radial_power", "wake_distortion", "unsteady_aero", "modal_damping",
-                   "hub_accelerations", "element_spacing", "blade_load_stations", "elastic_rates"});
-    f.modes_per_dof = static_cast<int>(fd->integer("modes_per_dof", 1, 12, 3));
-    f.elements = static_cast<int>(fd->integer("elements", 4, 100, 20));
-    f.modal_damping = fd->number("modal_damping", 0.0, 0.5, 0.0);
-    f.hub_accelerations = fd->boolean("hub_accelerations", false);
-    f.cosine_spacing = fd->choice("element_spacing", {"uniform", "cosine"}, "uniform") == "cosine";
-    f.backward_difference_rates =
-        fd->choice("elastic_rates", {"convolution", "backward_difference"}, "convolution") ==
-        "backward_difference";
-    if (fd->has("blade_load_stations")) {
-      const YAML::Node n = fd->node()["blade_load_stations"];
-      if (!n.IsSequence() || n.size() < 1 || n.size() > 20)
-        throw ConfigError(s.file, "fidelity.blade_load_stations",
-                          "must be a list of 1 to 20 r/R values");
-      f.load_stations.clear();
-      for (std::size_t i = 0; i < n.size(); ++i) {
-        double v = -1;
-        try {
-          v = n[i].as<double>();
-        } catch (const YAML::Exception&) {
-        }
-        if (!(v > 0.0 && v <= 1.0))
-          throw ConfigError(s.file, "fidelity.blade_load_stations[" + std::to_string(i) + "]",
-                            "must be a number in (root offset, 1]");
-        f.load_stations.push_back(v);
-      }
-    }
+    fd->only_keys();
+    f.modes_per_dof = static_cast<int>(fd->integer("modes_per_dof"));
+    f.elements = static_cast<int>(fd->integer("elements"));
+    f.modal_damping = fd->number("modal_damping");
+    f.hub_accelerations = fd->boolean("hub_accelerations");
+    f.cosine_spacing = fd->choice("element_spacing") == "cosine";
+    f.backward_difference_rates = fd->choice("elastic_rates") == "backward_difference";
+    if (fd->has("blade_load_stations")) f.load_stations = fd->numbers("blade_load_stations");
     // Peters-He by a named state count or explicitly (custom); wake distortion is refused by
     // name until it lands, never silently replaced.
-    const std::string states =
-        fd->choice("inflow_states", {"uniform", "15", "33", "47", "62", "96", "custom"}, "uniform");
+    const std::string states = fd->choice("inflow_states");
     if (states == "custom") {
-      f.inflow_harmonics = static_cast<int>(fd->integer("inflow_harmonics", 0, 12));
-      f.inflow_radial_power = static_cast<int>(fd->integer("inflow_radial_power", 0, 20));
+      f.inflow_harmonics = static_cast<int>(fd->integer("inflow_harmonics"));
+      f.inflow_radial_power = static_cast<int>(fd->integer("inflow_radial_power"));
       if (f.inflow_radial_power < f.inflow_harmonics)
         throw ConfigError(
             s.file, "fidelity.inflow_radial_power",
@@ -159,48 +136,45 @@ rotor::RotorFidelity rotor_fidelity(const Scenario& s) {
       f.inflow_harmonics = hp.first;
       f.inflow_radial_power = hp.second;
     }
-    if (fd->boolean("wake_distortion", false))
+    if (fd->boolean("wake_distortion"))
       throw ConfigError(s.file, "fidelity.wake_distortion",
                         "not available in this build; allowed: false");
-    f.unsteady_aero = fd->boolean("unsteady_aero", false);
+    f.unsteady_aero = fd->boolean("unsteady_aero");
   }
   return f;
 }
 
 Eigen::Vector3d flight_path_velocity(const Scenario& s) {
-  const auto f = YamlFields(s.root, s.file).child("flight");
-  const double V = f.number("speed_kt", -50, 200, 0) * 0.514444;
-  const double gamma = f.number("climb_angle_deg", -30, 30, 0) * M_PI / 180;
-  const double beta = f.number("sideslip_deg", -30, 30, 0) * M_PI / 180;
+  const auto f = YamlFields(s.root, s.file, scenario_schema()).child("flight");
+  const double V = f.number("speed_kt") * 0.514444;
+  const double gamma = f.number("climb_angle_deg") * M_PI / 180;
+  const double beta = f.number("sideslip_deg") * M_PI / 180;
   return Eigen::Vector3d(V * std::cos(gamma) * std::cos(beta), V * std::cos(gamma) * std::sin(beta),
                          -V * std::sin(gamma));
 }
 
 airframe::AirframeState initial_airframe(const Scenario& s) {
-  const YamlFields top(s.root, s.file);
+  const YamlFields top(s.root, s.file, scenario_schema());
   airframe::AirframeState st;
   if (const auto f = top.optional_child("flight")) {
-    f->only_keys({"speed_kt", "climb_angle_deg", "sideslip_deg", "turn_rate_deg_s", "altitude_m",
-                  "isa_temperature_offset_k", "air_density_kg_m3", "pitch_deg", "roll_deg"});
-    if (f->number("turn_rate_deg_s", -30, 30, 0) != 0.0)
-      throw ConfigError(s.file, "flight.turn_rate_deg_s", "turns need the trim issue; allowed: 0");
-    const double pitch = f->number("pitch_deg", -30, 30, 0) * M_PI / 180;
-    const double roll = f->number("roll_deg", -30, 30, 0) * M_PI / 180;
+    f->only_keys();
+    f->number("turn_rate_deg_s");  // only 0: steady turns are not built
+    const double pitch = f->number("pitch_deg") * M_PI / 180;
+    const double roll = f->number("roll_deg") * M_PI / 180;
     st.attitude = airframe::from_euler(roll, pitch, 0.0);
     // Flight-path velocity in earth axes, into body axes.
     st.velocity = st.attitude.conjugate() * flight_path_velocity(s);
-    st.position = Eigen::Vector3d(0, 0, -f->number("altitude_m", 0, 6000, 0));
+    st.position = Eigen::Vector3d(0, 0, -f->number("altitude_m"));
   }
   return st;
 }
 
 Atmosphere flight_atmosphere(const Scenario& s) {
-  const YamlFields top(s.root, s.file);
+  const YamlFields top(s.root, s.file, scenario_schema());
   const auto f = top.optional_child("flight");
   if (!f) return isa(0.0);
-  Atmosphere a =
-      isa(f->number("altitude_m", 0, 6000, 0), f->number("isa_temperature_offset_k", -50, 50, 0));
-  if (f->has("air_density_kg_m3")) a.density_kg_m3 = f->number("air_density_kg_m3", 0.1, 2.0);
+  Atmosphere a = isa(f->number("altitude_m"), f->number("isa_temperature_offset_k"));
+  if (f->has("air_density_kg_m3")) a.density_kg_m3 = f->number("air_density_kg_m3");
   return a;
 }
 
@@ -220,7 +194,7 @@ airframe::AirframeParams airframe_params(const Scenario& s) {
 
 namespace {
 std::unique_ptr<ControlsModel> make_open_loop_controls(const Scenario& s) {
-  const YamlFields top(s.root, s.file);
+  const YamlFields top(s.root, s.file, scenario_schema());
   ControlSchedule sched;
   if (const auto c = top.optional_child("controls")) sched = parse_control_schedule(*c);
   switch (sched.source) {
@@ -259,7 +233,16 @@ std::unique_ptr<ControlsModel> make_controls_model(const Scenario& s) {
 
 std::unique_ptr<RotorModel> make_rotor_model(const Scenario& s) {
   if (s.system == "verification_two_mass") return make_two_mass_rotor(parse_two_mass(s));
-  return std::make_unique<rotor::RotorRole>(rotor_installation(s), rotor_fidelity(s), s.dt_s);
+  const rotor::RotorInstallation inst = rotor_installation(s);
+  const rotor::RotorFidelity fid = rotor_fidelity(s);
+  const rotor::BladeDefinition blade = rotor::load_blade_file(inst.blade_file);
+  for (std::size_t i = 0; i < fid.load_stations.size(); ++i)
+    if (!(fid.load_stations[i] > blade.root_offset))
+      throw ConfigError(s.file, "fidelity.blade_load_stations[" + std::to_string(i) + "]",
+                        fmt::format("value {} is not outside the blade's root offset; allowed "
+                                    "({}, 1] ({})",
+                                    fid.load_stations[i], blade.root_offset, inst.blade_file));
+  return std::make_unique<rotor::RotorRole>(inst, fid, s.dt_s);
 }
 
 std::unique_ptr<AirframeModel> make_airframe_model(const Scenario& s) {

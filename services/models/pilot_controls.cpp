@@ -14,11 +14,10 @@ namespace {
 
 constexpr double kDeg = std::numbers::pi / 180.0;
 
-ControlAxis read_axis(const YamlFields& c, const char* key, double lo_deg, double hi_deg) {
+ControlAxis read_axis(const YamlFields& c, const char* key) {
   const YamlFields a = c.child(key);
-  a.only_keys({"at_min", "at_max"});
-  ControlAxis x{a.number("at_min", lo_deg, hi_deg) * kDeg,
-                a.number("at_max", lo_deg, hi_deg) * kDeg};
+  a.only_keys();
+  ControlAxis x{a.number("at_min") * kDeg, a.number("at_max") * kDeg};
   if (x.at_min == x.at_max)
     throw ConfigError(c.file(), c.path(key), "at_min and at_max must differ (no travel)");
   return x;
@@ -32,21 +31,19 @@ double along(const ControlAxis& a, double x, double lo, double hi) {
 }  // namespace
 
 ControlTravel load_control_travel(const std::string& aircraft_file) {
-  const YamlFields top(load_yaml_file(aircraft_file), aircraft_file);
+  const YamlFields top(load_yaml_file(aircraft_file), aircraft_file, aircraft_schema());
   if (!top.has("controls"))
     throw ConfigError(aircraft_file, "controls",
                       "missing: live controls need the aircraft's control travel (centre, "
                       "collective_deg, longitudinal_deg, lateral_deg, pedals_deg)");
   const YamlFields c = top.child("controls");
-  c.only_keys(
-      {"centre", "collective_deg", "longitudinal_deg", "lateral_deg", "pedals_deg", "scas"});
+  c.only_keys();
   ControlTravel t;
-  // The ranges are those of controls.trim in a scenario.
-  t.centre_on_trim = c.choice("centre", {"trim", "absolute"}) == "trim";
-  t.collective = read_axis(c, "collective_deg", -10, 30);
-  t.longitudinal = read_axis(c, "longitudinal_deg", -20, 20);
-  t.lateral = read_axis(c, "lateral_deg", -20, 20);
-  t.pedals = read_axis(c, "pedals_deg", -30, 30);
+  t.centre_on_trim = c.choice("centre") == "trim";
+  t.collective = read_axis(c, "collective_deg");
+  t.longitudinal = read_axis(c, "longitudinal_deg");
+  t.lateral = read_axis(c, "lateral_deg");
+  t.pedals = read_axis(c, "pedals_deg");
   return t;
 }
 
@@ -58,18 +55,18 @@ void add_scas(const ScasParams& s, const Vec3& rates, ControlSample& c) {
 }
 
 ScasParams load_scas(const std::string& aircraft_file) {
-  const YamlFields top(load_yaml_file(aircraft_file), aircraft_file);
+  const YamlFields top(load_yaml_file(aircraft_file), aircraft_file, aircraft_schema());
   const auto c = top.optional_child("controls");
   if (!c || !c->has("scas"))
     throw ConfigError(aircraft_file, "controls.scas",
                       "missing: controls.scas in a scenario needs the aircraft's SCAS gains "
                       "(pitch, roll, yaw: gain_deg_per_deg_s, authority_deg)");
   const YamlFields f = c->child("scas");
-  f.only_keys({"pitch", "roll", "yaw"});
+  f.only_keys();
   auto axis = [&f](const char* key) {
     const YamlFields a = f.child(key);
-    a.only_keys({"gain_deg_per_deg_s", "authority_deg"});
-    return ScasAxis{a.number("gain_deg_per_deg_s", 0, 2), a.number("authority_deg", 0, 10) * kDeg};
+    a.only_keys();
+    return ScasAxis{a.number("gain_deg_per_deg_s"), a.number("authority_deg") * kDeg};
   };
   return ScasParams{axis("pitch"), axis("roll"), axis("yaw")};
 }

@@ -175,7 +175,8 @@ std::array<double, 6> trim_initial_guess(const Scenario& s) {
   const double V =
       s.trim_type == "wind_tunnel"
           ? s.wind_tunnel.advance_ratio * tip
-          : YamlFields(s.root, s.file).child("flight").number("speed_kt", -50, 200, 0) * 0.514444;
+          : YamlFields(s.root, s.file, scenario_schema()).child("flight").number("speed_kt") *
+                0.514444;
   const double W = air.mass_kg * air.gravity;
   const double ct = W / (rho * A * tip * tip), mu = V / tip;
   const double chord = blade.at(0.75 * R).chord;

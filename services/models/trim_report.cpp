@@ -91,7 +91,7 @@ void report_trim(const Scenario& s, const TrimRun& run, nlohmann::json& extra) {
   // The flight flies the trim's controls (flight_scenario): the scenario's controls.trim, if it
   // gave one, is replaced, and said so.
   ControlSample given;
-  const auto c = YamlFields(s.root, s.file).optional_child("controls");
+  const auto c = YamlFields(s.root, s.file, scenario_schema()).optional_child("controls");
   if (c) given = parse_control_schedule(*c).trim;
   const double d = kDeg;
   extra["trim"]["replaced_controls_trim"] = {{"theta0_deg", given.theta0 * d},
@@ -112,7 +112,7 @@ void report_trim(const Scenario& s, const TrimRun& run, nlohmann::json& extra) {
 void report_atmosphere(const Scenario& s, nlohmann::json& extra) {
   if (s.system != "bo105") return;
   const Atmosphere a = flight_atmosphere(s);
-  const auto f = YamlFields(s.root, s.file).optional_child("flight");
+  const auto f = YamlFields(s.root, s.file, scenario_schema()).optional_child("flight");
   extra["atmosphere"] = {{"altitude_m", a.altitude_m},
                          {"temperature_k", a.temperature_k},
                          {"pressure_pa", a.pressure_pa},

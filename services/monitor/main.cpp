@@ -2,7 +2,7 @@
 // own name (--name); it prints a live status line and records every topic to CSV in the run
 // folder. It never slows the lockstep: it writes nothing the lockstep waits for, and the
 // lockstep's writers keep a bounded history that a slow or stopped monitor cannot fill up
-// (README "Topics and QoS").
+// (idl/README.md "Topics and QoS").
 #include <fcntl.h>
 #include <spdlog/spdlog.h>
 #include <sys/file.h>
@@ -33,7 +33,7 @@ namespace {
 
 // An observer's participant announces a 2 s lease (services 5 s): the writers drop a stopped or
 // killed monitor 2 s after its last sign of life. Until then it costs every write (a matched
-// reader that acknowledges nothing does, in Fast DDS 2.9.1; README "Observers").
+// reader that acknowledges nothing does, in Fast DDS 2.9.1; deploy/README.md "Observers").
 DdsOptions observer_dds(DdsOptions o) {
   o.lease_s = 2.0;
   return o;
@@ -116,7 +116,7 @@ class Monitor {
           status_.set_state(heliflex::SERVICE_READY);
         } else if (!warned_unmatched_ && seconds_since(config_time_) > 5.0) {
           // Fast DDS 2.9.1 with security now and then never matches one participant's
-          // endpoints with a participant that joins a run late (README "Security").
+          // endpoints with a participant that joins a run late (deploy/README.md "Security").
           warned_unmatched_ = true;
           spdlog::warn(
               "endpoints not matched 5 s after the run config: {}; a topic without a writer is "
@@ -130,7 +130,7 @@ class Monitor {
         // Drain what is still in flight, then finish: after a good run until every stepped
         // topic holds the run's last step (a sample still being repaired can arrive after
         // the summary), at most 2 s; after a failed run 100 ms (a fault ends everything
-        // within 2 s, README "Faults").
+        // within 2 s, docs/DESIGN.md §3).
         const bool ok = summary_->status() == "ok";
         const auto until = SteadyClock::now() + std::chrono::milliseconds(ok ? 2000 : 100);
         const long long last = summary_->steps() - 1;
@@ -341,7 +341,7 @@ class Monitor {
       if (s.run_id() == run_id_) summary_ = s;
   }
 
-  // The trim's exchange (DESIGN.md section 4): trim_points.csv, trim_evaluations.csv (both from
+  // The trim's exchange (docs/DESIGN.md §4): trim_points.csv, trim_evaluations.csv (both from
   // when this monitor joined: VOLATILE) and trim_result.csv (TRANSIENT_LOCAL: late joiners too).
   void drain_trim() {
     std::string line;

@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "heliflex/build_id.hpp"
+#include "heliflex/config_cli.hpp"
 #include "heliflex/errors.hpp"
 #include "heliflex/rotor/modal_analysis.hpp"
 
@@ -103,6 +104,7 @@ int main(int argc, char** argv) {
       "heliflex-modes: natural frequencies of a rotating nonuniform blade (Lagrangian "
       "method, Goulos et al. 2014 Eqs. 1-9)"};
   app.set_version_flag("--version", heliflex::version_line());
+  heliflex::add_config_tools(app);
   std::string blade_file, sweep_text, plot_file, csv_file;
   double omega = -1;
   ModalOptions opt;

@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "heliflex/build_id.hpp"
+#include "heliflex/config_cli.hpp"
 #include "heliflex/errors.hpp"
 #include "heliflex/harness.hpp"
 #include "heliflex/report.hpp"
@@ -67,6 +68,7 @@ int run_trim_sweep(const Scenario& base, const std::string& spec, const std::str
 int main(int argc, char** argv) {
   CLI::App app{"heliflex-sim: run a scenario in one process (the in-process reference)"};
   app.set_version_flag("--version", version_line());
+  heliflex::add_config_tools(app);
   std::string scenario_file, out_dir, log_level = "info";
   std::string replay_dir;
   auto* scenario_opt = app.add_option("--scenario", scenario_file, "scenario YAML file");

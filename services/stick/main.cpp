@@ -11,6 +11,8 @@
 #include <thread>
 
 #include "heliflex/build_id.hpp"
+#include "heliflex/config_cli.hpp"
+#include "heliflex/data_dir.hpp"
 #include "heliflex/dds/convert.hpp"
 #include "heliflex/dds/service_base.hpp"
 #include "heliflex/errors.hpp"
@@ -188,10 +190,11 @@ int main(int argc, char** argv) {
       "heliflex stick: publishes a pilot's controls (PilotInput) from a joystick or "
       "a script"};
   app.set_version_flag("--version", version_line());
+  heliflex::add_config_tools(app);
   CommonCli cli;
   cli.add(app);
   Options o;
-  o.mapping = std::string(HELIFLEX_STICKS_DIR) + "/default.yaml";
+  o.mapping = (heliflex::data_path("sticks") / "default.yaml").string();
   app.add_option("--script", o.script,
                  "play this stick time history (CSV: t_s,collective,longitudinal,lateral,pedals"
                  "[,trim_release,scas_on]) in wall-clock time instead of reading a device");

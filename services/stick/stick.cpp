@@ -77,11 +77,11 @@ AxisMap read_axis(const YamlFields& top, const char* key) {
   AxisMap a;
   const auto f = top.optional_child(key);
   if (!f) return a;
-  f->only_keys({"axis", "invert", "dead_band", "expo"});
-  a.axis = static_cast<int>(f->integer("axis", 0, 255));
-  a.invert = f->boolean("invert", false);
-  a.dead_band = f->number("dead_band", 0, 0.5, 0);
-  a.expo = f->number("expo", 0, 1, 0);
+  f->only_keys();
+  a.axis = static_cast<int>(f->integer("axis"));
+  a.invert = f->boolean("invert");
+  a.dead_band = f->number("dead_band");
+  a.expo = f->number("expo");
   return a;
 }
 }  // namespace
@@ -91,18 +91,18 @@ StickMapping load_mapping(const std::string& file) {
   if (!doc.IsMap())
     throw ConfigError(file, "(document)",
                       "must be a YAML map of collective, longitudinal, lateral, pedals, buttons");
-  const YamlFields top(doc, file);
-  top.only_keys({"collective", "longitudinal", "lateral", "pedals", "buttons"});
+  const YamlFields top(doc, file, stick_mapping_schema());
+  top.only_keys();
   StickMapping m;
   m.collective = read_axis(top, "collective");
   m.longitudinal = read_axis(top, "longitudinal");
   m.lateral = read_axis(top, "lateral");
   m.pedals = read_axis(top, "pedals");
   if (const auto b = top.optional_child("buttons")) {
-    b->only_keys({"trim_release", "scas_toggle", "scas_initially_on"});
-    m.trim_release_button = static_cast<int>(b->integer("trim_release", -1, 255, -1));
-    m.scas_button = static_cast<int>(b->integer("scas_toggle", -1, 255, -1));
-    m.scas_initially_on = b->boolean("scas_initially_on", false);
+    b->only_keys();
+    m.trim_release_button = static_cast<int>(b->integer("trim_release"));
+    m.scas_button = static_cast<int>(b->integer("scas_toggle"));
+    m.scas_initially_on = b->boolean("scas_initially_on");
   }
   return m;
 }

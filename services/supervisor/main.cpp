@@ -1,5 +1,5 @@
 // heliflex-supervisor: discovers the services, distributes the run config, grants time to the
-// lockstep (DESIGN.md section 3), detects faults, and writes the run report.
+// lockstep (docs/DESIGN.md §3), detects faults, and writes the run report.
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
@@ -12,6 +12,8 @@
 
 #include "heliflex/bo105_system.hpp"
 #include "heliflex/build_id.hpp"
+#include "heliflex/config_check.hpp"
+#include "heliflex/config_cli.hpp"
 #include "heliflex/dds/convert.hpp"
 #include "heliflex/dds/service_base.hpp"
 #include "heliflex/errors.hpp"
@@ -501,8 +503,8 @@ class Supervisor {
     // in CI, controls exit 3 after a good run), a lost summary leaves a monitor without
     // run_summary.csv. Each peer's final state (DONE or ERROR) is its acknowledgement; the
     // command is sent again every 100 ms until then. A peer silent for longer than `live_s`
-    // (dead or hung) is not waited for, so a fault ends the run within 2 s of it (README
-    // "Faults"). A service that has not taken the run config yet is waited for once the
+    // (dead or hung) is not waited for, so a fault ends the run within 2 s of it
+    // (docs/DESIGN.md §3). A service that has not taken the run config yet is waited for once the
     // config is out: it still has to refuse it or to take the abort.
     heliflex::RunSummary sum;
     sum.run_id(run_id_);
@@ -603,6 +605,7 @@ class Supervisor {
 int main(int argc, char** argv) {
   CLI::App app{"heliflex supervisor: coordinates a run of the distributed services"};
   app.set_version_flag("--version", version_line());
+  heliflex::add_config_tools(app);
   CommonCli cli;
   cli.add(app);
   std::string scenario_file, out_dir;
@@ -638,28 +641,11 @@ int main(int argc, char** argv) {
           "(command line)", "--run-id",
           "'" + run_id + "' is not allowed: 1 to 64 characters of A-Z a-z 0-9 - _ . :");
     s = load_scenario_file(scenario_file);
-    if (s.system == "bo105") {
-      // The flight and fidelity sections are checked here, before discovery (the services check
-      // them again, with the aircraft file each host has).
-      initial_airframe(s);
-      flight_atmosphere(s);
-      rotor_fidelity(s);
-      // So is the aircraft file (its blade and aerofoil, the control travel of live controls,
-      // the SCAS gains) when this host has it; a replay's controls.csv is the controls host's.
-      bool have_aircraft = true;
-      try {
-        aircraft_file(s);
-      } catch (const ConfigError& e) {
-        have_aircraft = false;
-        spdlog::info("{}: not on this host; each service checks the aircraft file it has",
-                     e.what());
-      }
-      if (have_aircraft) {
-        make_rotor_model(s);
-        make_airframe_model(s);
-        if (s.controls_source != ControlSource::kReplay) make_controls_model(s);
-      }
-    }
+    // Every section is checked here, before discovery, against the schema and as the models
+    // read it; so is the aircraft file (its blade and aerofoil, the control travel of live
+    // controls, the SCAS gains) when this host has it. The services check it all again with
+    // the files their hosts have; a replay's controls.csv is the controls host's.
+    check_scenario(s, false, false);
   } catch (const ConfigError& e) {
     spdlog::error("{}", e.what());
     if (!out_dir.empty()) {

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Pilot input latency in a real-time live run: deploy/run.sh flies a live scenario (the main
 # job's fidelity by default) and pilot_latency_bench is its pilot, timing PilotInput ->
-# ControlInputs -> AirframeState (README "Live controls").
+# ControlInputs -> AirframeState (deploy/README.md "Live controls").
 #   tests/bench/pilot_latency.sh [--fidelity main|fast] [--changes N] [--domain D] [--transport shm|udp]
 # --transport: how the bench's own readers and its writer attach (default udp, as monitors do).
 set -euo pipefail

@@ -15,7 +15,8 @@ set(SRC ${CMAKE_CURRENT_SOURCE_DIR}/../..)
 set(SAN -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined -g -O1)
 # The parsers under test, compiled with the sanitizers and coverage instrumentation.
 add_library(parsers STATIC
-  ${SRC}/common/yaml_fields.cpp ${SRC}/common/scenario.cpp ${SRC}/common/control_schedule.cpp
+  ${SRC}/common/yaml_fields.cpp ${SRC}/common/schema.cpp ${SRC}/common/config_schemas.cpp
+  ${SRC}/common/scenario.cpp ${SRC}/common/control_schedule.cpp
   ${SRC}/common/two_mass.cpp
   ${SRC}/services/rotor/model/blade.cpp ${SRC}/services/rotor/model/airfoil_table.cpp
   ${SRC}/services/airframe/model/aircraft_file.cpp ${SRC}/services/airframe/model/airframe.cpp)

@@ -363,7 +363,7 @@ TEST_F(Lockstep, BadScenarioRefusedBySupervisor) {
   ASSERT_TRUE(sup->wait_for(kProcessDeadline));
   EXPECT_EQ(*sup->exit_code(), 2);
   const std::string l = log("supervisor");
-  EXPECT_NE(l.find("bad.yaml: run.dt_s: value -0.5 is out of range; allowed [1e-05, 0.1]"),
+  EXPECT_NE(l.find("bad.yaml: run.dt_s: value -0.5 is out of range; allowed [1e-5, 0.1]"),
             std::string::npos)
       << l;
   EXPECT_EQ(report(dir_ / "out")["status"], "error");
@@ -403,28 +403,46 @@ TEST_F(Lockstep, BadScenarioRefusedBySupervisor) {
       << report(dir_ / "out3").dump();
 }
 
-// A scenario that only a service can judge (the model's own section): the service answers with
-// its reason, the supervisor ends the run naming it, everyone exits, nothing hangs.
+// A scenario that only a service can judge: its aircraft file is on the services' host alone
+// (the supervisor's has none, logs so and leaves the check to them), and it is bad. The service
+// answers with its reason, the supervisor ends the run naming it, everyone exits, nothing hangs.
 TEST_F(Lockstep, BadRunConfigRefusedByService) {
   init(120);
-  auto text = two_mass_scenario(1.0);
-  text.replace(text.find("mass2_kg: 2.0"), 13, "mass2_kg: -3");
-  const auto sc = write_scenario("bad.yaml", text);
-  FullRun r = start_all(sc, dir_ / "out", false);
+  const auto host = dir_ / "service-host", elsewhere = dir_ / "supervisor-host";
+  std::filesystem::create_directories(host);
+  std::filesystem::create_directories(elsewhere);
+  const std::string src = HELIFLEX_SOURCE_DIR;
+  std::string aircraft = read_file(src + "/deploy/aircraft/bo105.yaml");
+  aircraft.replace(aircraft.find("mass_kg: 2200"), 13, "mass_kg: -3");
+  aircraft.replace(aircraft.find("blade: bo105-blade.yaml"), 23,
+                   "blade: " + src + "/deploy/aircraft/bo105-blade.yaml");
+  aircraft.replace(aircraft.find("airfoil: ../airfoils/"), 21,
+                   "airfoil: " + src + "/deploy/airfoils/");
+  std::ofstream(host / "host-aircraft.yaml") << aircraft;
+  const auto sc = write_scenario(
+      "bad.yaml",
+      "system: bo105\naircraft: host-aircraft.yaml\nflight: {speed_kt: 0}\n"
+      "fidelity: {modes_per_dof: 1, elements: 4}\nrun: {dt_s: 0.002, duration_s: 0.1}\n"
+      "deadlines: {discovery_s: 10, configure_s: 10}\n");
+  FullRun r;
+  r.rotor = start("rotor", {"--wait-config-s", "20"}, "", host.string());
+  r.airframe = start("airframe", {"--wait-config-s", "20"}, "", host.string());
+  r.controls = start("controls", {"--wait-config-s", "20"}, "", host.string());
+  r.supervisor = start("supervisor", {"--scenario", sc.string(), "--out", (dir_ / "out").string()},
+                       "", elsewhere.string());
   ASSERT_TRUE(r.supervisor->wait_for(kProcessDeadline));
   EXPECT_EQ(*r.supervisor->exit_code(), 2);
+  EXPECT_NE(log("supervisor").find("not on this host"), std::string::npos);
   const auto rep = report(dir_ / "out");
   EXPECT_EQ(rep["status"], "error");
-  // Both the rotor and the airframe role validate the verification section; either may answer
-  // first.
-  const std::string who = rep["error"]["service"];
-  EXPECT_TRUE(who == "rotor" || who == "airframe") << who;
-  EXPECT_NE(rep["error"]["reason"].get<std::string>().find("verification.mass2_kg"),
+  EXPECT_EQ(rep["error"]["service"], "airframe") << rep.dump();
+  EXPECT_NE(rep["error"]["reason"].get<std::string>().find(
+                "host-aircraft.yaml: airframe.mass_kg: value -3 is out of range; allowed [10, "
+                "100000]"),
             std::string::npos)
       << rep.dump();
   for (auto* p : {r.rotor.get(), r.airframe.get(), r.controls.get()})
     ASSERT_TRUE(p->wait_for(kProcessDeadline));
-  EXPECT_EQ(*r.rotor->exit_code(), 2);
   EXPECT_EQ(*r.airframe->exit_code(), 2);
 }
 

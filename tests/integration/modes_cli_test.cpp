@@ -43,6 +43,48 @@ TEST_F(ModesCli, EveryProgramSaysItsBuild) {
   EXPECT_EQ(report(dir_ / "sim")["build_id"], heliflex::build_id());
 }
 
+// Every program that reads a configuration file checks one with --validate (0 valid, 2 not,
+// naming file, key and range) and prints each type's JSON Schema with --print-schema.
+TEST_F(ModesCli, EveryConfigReaderValidatesAndPrintsSchemas) {
+  init(0);
+  const std::string src = HELIFLEX_SOURCE_DIR;
+  const auto bad =
+      write_scenario("bad.yaml",
+                     "system: bo105\naircraft: bo105.yaml\nrun: {dt_s: 0.002, duration_s: 1}\n"
+                     "trim: {type: none, max_iterations: 500}\n");
+  for (const char* p :
+       {"heliflex-rotor", "heliflex-airframe", "heliflex-controls", "heliflex-supervisor",
+        "heliflex-sim", "heliflex-modes", "heliflex-stick"}) {
+    const std::string name = p;
+    auto run_it = [&](const std::vector<std::string>& args, const std::string& out) {
+      Process proc(bin(p), args, (dir_ / out).string());
+      EXPECT_TRUE(proc.wait_for(30)) << p;
+      return proc.exit_code().value_or(-1);
+    };
+    EXPECT_EQ(run_it({"--validate", src + "/deploy/scenarios/bo105-live.yaml"}, name + ".ok"), 0);
+    // The build tree's data: build/share/heliflex (heliflex/data_dir.hpp).
+    const std::string data =
+        (std::filesystem::canonical(std::string(HELIFLEX_BIN_DIR) + "/..") / "share/heliflex")
+            .string();
+    EXPECT_EQ(read_file(dir_ / (name + ".ok")),
+              src + "/deploy/scenarios/bo105-live.yaml: valid scenario file (checked with " + data +
+                  "/aircraft/bo105.yaml, " + data + "/aircraft/bo105-blade.yaml, " + data +
+                  "/aircraft/../airfoils/naca23012-hart2.c81)\n")
+        << p;
+    EXPECT_EQ(run_it({"--validate", bad.string()}, name + ".bad"), 2) << p;
+    EXPECT_NE(read_file(dir_ / (name + ".bad"))
+                  .find("bad.yaml: trim.max_iterations: value 500 is out of range; allowed [1, "
+                        "200]"),
+              std::string::npos)
+        << p << ": " << read_file(dir_ / (name + ".bad"));
+    EXPECT_EQ(run_it({"--validate", src + "/deploy/sticks/default.yaml"}, name + ".stick"), 0);
+    EXPECT_EQ(run_it({"--print-schema", "aircraft"}, name + ".schema"), 0) << p;
+    const auto j = nlohmann::json::parse(read_file(dir_ / (name + ".schema")));
+    EXPECT_EQ(j["properties"]["rotor"]["properties"]["blades"]["maximum"], 8) << p;
+    EXPECT_EQ(run_it({"--print-schema", "plane"}, name + ".noschema"), 2) << p;
+  }
+}
+
 TEST_F(ModesCli, JsonHasEveryDofAndPerRev) {
   init(0);
   ASSERT_EQ(run({"--blade", blade(), "--json", "--modes", "8"}, "out.json"), 0);

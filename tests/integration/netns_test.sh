@@ -101,7 +101,7 @@ YAML
 
 # start_on HOST NAME ARGS...: a heliflex process on a host, logging to WORK/NAME.log
 # With security each start is followed by 0.75 s: participants that come up at the same moment
-# sometimes never finish their handshake in Fast DDS 2.9.1 (README "Security").
+# sometimes never finish their handshake in Fast DDS 2.9.1 (deploy/README.md "Security").
 start_on() {
   local h="$1" name="$2"; shift 2
   ip netns exec "${ns_prefix}$h" "$@" >"$work/$name.log" 2>&1 &
@@ -143,7 +143,7 @@ ensure_local_host() {  # a namespace with loopback only: local runs cannot meet 
   have_loc=1
 }
 # retry_secure_startup SECURE NAME ATTEMPT PID...: after a failed run NAME, true if it was a
-# secure start-up that Fast DDS left without key material (README "Security") and another
+# secure start-up that Fast DDS left without key material (deploy/README.md "Security") and another
 # attempt is left; then waits for the run's processes and moves its folder aside.
 retry_secure_startup() {
   local secure="$1" name="$2" attempt="$3"
@@ -190,7 +190,7 @@ local_reference() {
   run_local local "$work/local.yaml"
 }
 # run_hosts NAME: a run on the network hosts into WORK/NAME (secure start-ups that Fast DDS left
-# without key material are started again, at most 3 times in all: README "Security")
+# without key material are started again, at most 3 times in all: deploy/README.md "Security")
 run_hosts() {
   local name="$1"
   for attempt in 1 2 3; do
@@ -227,7 +227,7 @@ udp | discovery-server | secure)
   grep -h "latency median" "$work/run-supervisor.log" | tail -1 >&2
   ;;
 bench)
-  # Step latency and CTR: local vs hosts vs hosts with security (README "Benchmarks").
+  # Step latency and CTR: local vs hosts vs hosts with security (tests/README.md "Benchmarks").
   sed -i "s/duration_s: [0-9.]*, pacing: [a-z_]*/duration_s: ${HELIFLEX_BENCH_S:-5.0}, pacing: as_fast_as_possible/" "$work/s.yaml"
   "$src/deploy/security/make-certs.sh" "$work/sec" >/dev/null || fail "make-certs.sh failed"
   start_on ds discovery fastdds discovery -i 0 -l "${addr[ds]}" -p 11811
@@ -259,7 +259,7 @@ link-down | kill-host)
   if [ "$mode" = link-down ]; then
     ip -n "${ns_prefix}air" link set eth0 down
     # The host is gone: its process is frozen until the host comes back (once it waits for its
-    # inputs: a process frozen inside a Fast DDS write for > 0.5 s aborts on resume, README).
+    # inputs: a process frozen inside a Fast DDS write for > 0.5 s aborts on resume, deploy/README.md "Security").
     sleep 0.3
     kill -STOP "$air_pid"
     stale_air=$air_pid

@@ -220,7 +220,7 @@ INSTANTIATE_TEST_SUITE_P(Faults, FaultExit,
 
 // Readers of every QoS an outside subscriber may choose, heliflex's own and two other
 // programs (a Fast DDS subscriber, heliflex-qos-reader, and a Cyclone DDS one,
-// heliflex-cyclone-reader, over loopback UDP as the README says): the run finishes ok and
+// heliflex-cyclone-reader, over loopback UDP as idl/README.md says): the run finishes ok and
 // stays byte-identical to heliflex-sim. A reader that never takes, or a KEEP_ALL one that is
 // full, costs the run nothing; a TRANSIENT_LOCAL reader does not match the VOLATILE data
 // writers (QoS rules) but gets the state topics late.

@@ -102,7 +102,8 @@ class RunFixture : public ::testing::Test {
                     const std::map<std::string, std::vector<std::string>>& extra = {}) {
     FullRun r;
     // With security the processes start 0.75 s apart: Fast DDS 2.9.1 sometimes never finishes
-    // the handshake of two participants that come up at the same moment (README "Security").
+    // the handshake of two participants that come up at the same moment (deploy/README.md
+    // "Security").
     const auto space = [this] {
       if (!security_dir_.empty()) std::this_thread::sleep_for(std::chrono::milliseconds(750));
     };

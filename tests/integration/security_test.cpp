@@ -106,8 +106,8 @@ TEST_F(Secure, OutsidersCannotReadOrInject) {
 
   const auto sec = security_dir_.string();
   // The three during the run, 0.75 s apart (participants that come up at the same moment
-  // sometimes never finish their handshake in Fast DDS 2.9.1, README "Security"). The outsider
-  // listens and tries to write for 2 s.
+  // sometimes never finish their handshake in Fast DDS 2.9.1, deploy/README.md "Security"). The
+  // outsider listens and tries to write for 2 s.
   auto p_out = start_probe("outsider", {"--listen-s", "2", "--inject", "valid"});
   std::this_thread::sleep_for(750ms);
   // Those allowed to read listen until they read each data topic (at most 12 s). Fast DDS 2.9.1
@@ -115,7 +115,7 @@ TEST_F(Secure, OutsidersCannotReadOrInject) {
   // joins during a secure run (CI, and 3 of 16 runs here with two busy loops beside: the monitor
   // probe read ControlInputs and RotorLoads, never AirframeState, with no AirframeState writer
   // matched for 8 s, also after creating its reader again). A probe with some topics matched
-  // and others not for 2 s leaves and joins again, a new handshake (README "Security").
+  // and others not for 2 s leaves and joins again, a new handshake (deploy/README.md "Security").
   const std::vector<std::string> reader_args{"--listen-s",           "12", "--until-each", "5",
                                              "--rejoin-unmatched-s", "2",  "--inject",     "valid"};
   const auto with_identity = [&](const char* identity) {

@@ -1,4 +1,4 @@
-// Trim coordinated by the supervisor over DDS (DESIGN.md section 4, the trim issue): the same
+// Trim coordinated by the supervisor over DDS (docs/DESIGN.md §4): the same
 // evaluations as heliflex-sim in the same order, so trim, derivatives and the flight from the
 // trim are identical; faults during the trim end the run naming the service.
 #include <chrono>

@@ -83,11 +83,12 @@ int main(int argc, char** argv) {
                  "been read this many times (0: listen the whole --listen-s)")
       ->check(CLI::Range(0LL, 1000000LL));
   double rejoin_unmatched_s = 0.0;
-  app.add_option("--rejoin-unmatched-s", rejoin_unmatched_s,
-                 "leave the domain and join again (a new participant, at most 2 times) when a "
-                 "data topic (ControlInputs, AirframeState, RotorLoads) has had no writer matched "
-                 "this long while another has (0: never). Fast DDS 2.9.1 with security now and "
-                 "then never matches one remote participant's endpoints (README \"Security\")")
+  app.add_option(
+         "--rejoin-unmatched-s", rejoin_unmatched_s,
+         "leave the domain and join again (a new participant, at most 2 times) when a "
+         "data topic (ControlInputs, AirframeState, RotorLoads) has had no writer matched "
+         "this long while another has (0: never). Fast DDS 2.9.1 with security now and "
+         "then never matches one remote participant's endpoints (deploy/README.md \"Security\")")
       ->check(CLI::Range(0.0, 600.0));
   app.add_option("--inject", inject,
                  "write ControlInputs: none, valid (this run, plausible values), foreign-run, "

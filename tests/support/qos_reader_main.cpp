@@ -1,9 +1,9 @@
 // heliflex-qos-reader: a foreign Fast DDS subscriber with the QoS an outside reader may choose,
-// for the observer tests (README "Attaching your own subscriber"). It reads the run's data and
-// state topics over loopback UDP with the given reliability, durability and history, takes
-// the samples or never takes them, and prints one JSON line: {"matched": {topic: writers
-// matched, ...}, "read": {topic: n, ...}}. Exit 0 when it ran, 2 on a bad command line, 1
-// when Fast DDS refused an entity.
+// for the observer tests (idl/README.md "Attaching your own subscriber"). It reads the run's data
+// and state topics over loopback UDP with the given reliability, durability and history, takes the
+// samples or never takes them, and prints one JSON line: {"matched": {topic: writers matched, ...},
+// "read": {topic: n, ...}}. Exit 0 when it ran, 2 on a bad command line, 1 when Fast DDS refused an
+// entity.
 #include <CLI/CLI.hpp>
 #include <chrono>
 #include <fastdds/dds/subscriber/DataReader.hpp>

@@ -40,7 +40,7 @@ TEST(BladeFile, OutOfRangeNamesStationKey) {
   std::string t = kBlade;
   t.replace(t.find("mass: 5,"), 8, "mass: -5,");
   EXPECT_EQ(error_of(t),
-            "b.yaml: stations[1].mass: value -5 is out of range; allowed [1e-06, 100000]");
+            "b.yaml: stations[1].mass: value -5 is out of range; allowed [1e-6, 100000]");
 }
 
 TEST(BladeFile, StationsMustIncreaseAndSpanTheBlade) {

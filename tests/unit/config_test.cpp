@@ -39,7 +39,7 @@ TEST(Scenario, GoodFileParsesWithDefaults) {
 TEST(Scenario, OutOfRangeNamesFileKeyAndRange) {
   std::string t = kGood;
   t.replace(t.find("dt_s: 0.002"), 11, "dt_s: 5");
-  EXPECT_EQ(error_of(t), "t.yaml: run.dt_s: value 5 is out of range; allowed [1e-05, 0.1]");
+  EXPECT_EQ(error_of(t), "t.yaml: run.dt_s: value 5 is out of range; allowed [1e-5, 0.1]");
 }
 
 TEST(Scenario, NonNumberAndNonFiniteRefused) {
@@ -100,7 +100,7 @@ TEST(TwoMass, ModelSectionValidated) {
     FAIL();
   } catch (const ConfigError& e) {
     EXPECT_STREQ(e.what(),
-                 "t.yaml: verification.mass2_kg: value 0 is out of range; allowed [0.001, 1e+06]");
+                 "t.yaml: verification.mass2_kg: value 0 is out of range; allowed [0.001, 1e6]");
   }
 }
 
@@ -172,7 +172,11 @@ TEST(Bo105Scenario, FidelityOptionsValidated) {
   EXPECT_EQ(rotor_error_of("{modes_per_dof: 40}"),
             "b.yaml: fidelity.modes_per_dof: value 40 is out of range; allowed [1, 12]");
   EXPECT_EQ(rotor_error_of("{blade_load_stations: [1.5]}"),
-            "b.yaml: fidelity.blade_load_stations[0]: must be a number in (root offset, 1]");
+            "b.yaml: fidelity.blade_load_stations[0]: value 1.5 is out of range; allowed [0, 1]");
+  EXPECT_NE(rotor_error_of("{blade_load_stations: [0.5, 0.01]}")
+                .find("b.yaml: fidelity.blade_load_stations[1]: value 0.01 is not outside the "
+                      "blade's root offset; allowed (0.075, 1]"),
+            std::string::npos);
 }
 
 // The air comes from the scenario's flight: ISA at the altitude, ISA + dT, or a given density;

@@ -29,7 +29,8 @@ trim: {theta0_deg: 10, theta1c_deg: 1}
 inputs:
   - {control: theta1c, shape: doublet, start_s: 1.0, width_s: 0.5, amplitude_deg: 2}
 )");
-  const ControlSchedule s = parse_control_schedule(YamlFields(node, "c.yaml", "controls"));
+  const ControlSchedule s =
+      parse_control_schedule(YamlFields(node, "c.yaml", scenario_schema(), "controls"));
   constexpr double d = std::numbers::pi / 180;
   EXPECT_NEAR(evaluate_schedule(s, 0, 0.5).theta1c, 1 * d, 1e-15);
   EXPECT_NEAR(evaluate_schedule(s, 0, 1.2).theta1c, 3 * d, 1e-15);
@@ -41,7 +42,8 @@ inputs:
 TEST(ControlSchedule, PitchChannelNeedsDegrees) {
   const auto node =
       YAML::Load("inputs: [{control: theta0, shape: step, start_s: 0, amplitude: 1}]");
-  EXPECT_THROW(parse_control_schedule(YamlFields(node, "c.yaml", "controls")), ConfigError);
+  EXPECT_THROW(parse_control_schedule(YamlFields(node, "c.yaml", scenario_schema(), "controls")),
+               ConfigError);
 }
 
 }  // namespace

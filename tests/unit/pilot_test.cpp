@@ -10,6 +10,7 @@
 #include <limits>
 #include <map>
 #include <numbers>
+#include <set>
 #include <sstream>
 
 #include "heliflex/control_schedule.hpp"
@@ -19,6 +20,7 @@
 #include "heliflex/pilot_controls.hpp"
 #include "heliflex/recorder.hpp"
 #include "heliflex/scenario.hpp"
+#include "heliflex/schema.hpp"
 #include "heliflex/stick.hpp"
 #include "heliflex/stick_device.hpp"
 #include "heliflex/trim.hpp"
@@ -351,6 +353,15 @@ TEST(StickMapping, InversionDeadBandExpoAndTheScasToggle) {
   EXPECT_THROW(
       stick::load_mapping(write(temp_dir("map") / "m.yaml", "collective: {axis: 1, expo: 2}\n")),
       ConfigError);
+}
+
+// No key of the stick mapping's schema is dead: the default mapping has every one, and the
+// parser looks each up (the other schemas: Schema.EveryKeyIsReadByAParser in unit_tests).
+TEST(StickMapping, EveryKeyIsRead) {
+  stick::load_mapping(std::string(HELIFLEX_SOURCE_DIR) + "/deploy/sticks/default.yaml");
+  const std::set<std::string> read = stick_mapping_schema().read_keys();
+  for (const auto& k : stick_mapping_schema().keys())
+    EXPECT_TRUE(read.count(k.path)) << k.path << " is never read by load_mapping";
 }
 
 TEST(Scas, IncrementsOpposeTheRatesWithinTheirAuthority) {

@@ -1,7 +1,7 @@
 // The ISA troposphere against the U.S. Standard Atmosphere 1976 (NOAA-S/T 76-1562, Table I,
 // geometric altitude; identical to ICAO Doc 7488 below 11 km). The table gives 5 significant
 // figures: temperature within 0.01 K, pressure and density within 0.02 %, speed of sound within
-// 0.01 m/s (README "Atmosphere").
+// 0.01 m/s (deploy/README.md "The flight's air").
 #include "heliflex/atmosphere.hpp"
 
 #include <gtest/gtest.h>

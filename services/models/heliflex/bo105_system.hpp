@@ -10,7 +10,7 @@
 
 namespace heliflex {
 
-// The scenario's `aircraft` file, resolved as given, in HELIFLEX_DATA_DIR or deploy/aircraft.
+// The scenario's `aircraft` file, resolved as given or in data_path("aircraft").
 std::string aircraft_file(const Scenario& s);
 // The `fidelity` section (options this build lacks are refused by name).
 rotor::RotorFidelity rotor_fidelity(const Scenario& s);

@@ -1,5 +1,5 @@
 // Free-flight trim of the Bo 105 by a globally convergent Newton-Raphson (forward-difference
-// Jacobian, backtracking line search), DESIGN.md section 4 and the paper's "Trim": unknowns
+// Jacobian, backtracking line search), docs/DESIGN.md §4 and the paper's "Trim": unknowns
 // collective, longitudinal and lateral cyclic, tail-rotor collective, pitch and roll attitude;
 // residual the six accelerations of the held airframe (its hold mode) under the rotor loads
 // averaged over one revolution once the multiblade coordinates are 1P-periodic. The solver and
@@ -46,7 +46,7 @@ struct TrimOptions {
   double periodicity_tolerance = 2e-4;  // rad
 };
 
-// One held evaluation (DESIGN.md section 4): the airframe holds this state, the controls
+// One held evaluation (docs/DESIGN.md §4): the airframe holds this state, the controls
 // service these controls. In the IDL this is a TrimPoint.
 struct TrimPointSpec {
   std::array<double, 4> controls{};                    // rad: theta0, theta1s, theta1c, theta0tr

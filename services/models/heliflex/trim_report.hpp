@@ -1,5 +1,5 @@
 // report.json blocks and log lines of a trim and its derivatives, the same for heliflex-sim and
-// the supervisor (README "report.json").
+// the supervisor (deploy/README.md "Run folder").
 #pragma once
 
 #include <nlohmann/json.hpp>

@@ -1,5 +1,7 @@
 #include "heliflex/rotor/blade.hpp"
 
+#include <fmt/format.h>
+
 #include <cmath>
 #include <fstream>
 #include <sstream>
@@ -33,47 +35,48 @@ BladeStation BladeDefinition::at(double r_m) const {
 }
 
 BladeDefinition parse_blade(const std::string& text, const std::string& name) {
-  const YamlFields top(load_yaml_text(text, name), name);
+  const YamlFields top(load_yaml_text(text, name), name, blade_schema());
   if (!top.node().IsMap()) throw ConfigError(name, "(document)", "must be a YAML map");
-  top.only_keys({"name", "description", "provenance", "radius", "root_offset", "hub", "flap_spring",
-                 "lag_spring", "pitch_control_stiffness", "omega", "stations"});
+  top.only_keys();
   BladeDefinition b;
   b.file = name;
-  b.radius = top.number("radius", 0.1, 100.0);
-  b.root_offset = top.number("root_offset", 0.0, 0.5);
-  const std::string hub = top.choice("hub", {"hingeless", "hinged", "spring_hinged"});
+  b.radius = top.number("radius");
+  b.root_offset = top.number("root_offset");
+  const std::string hub = top.choice("hub");
   b.hub = hub == "hingeless" ? HubType::kHingeless
           : hub == "hinged"  ? HubType::kHinged
                              : HubType::kSpringHinged;
   if (b.hub == HubType::kSpringHinged) {
-    b.flap_spring = top.number("flap_spring", 0.0, 1e9);
-    b.lag_spring = top.number("lag_spring", 0.0, 1e9);
+    b.flap_spring = top.number("flap_spring");
+    b.lag_spring = top.number("lag_spring");
   } else {
     for (const char* k : {"flap_spring", "lag_spring"})
       if (top.has(k))
         throw ConfigError(name, k, "only allowed with hub: spring_hinged (hub is " + hub + ")");
   }
   if (top.has("pitch_control_stiffness")) {
-    const YAML::Node v = top.node()["pitch_control_stiffness"];
-    if (!(v.IsScalar() && v.Scalar() == "infinite"))
-      b.pitch_control_stiffness = top.number("pitch_control_stiffness", 1.0, 1e12);
+    const double k = top.number("pitch_control_stiffness");  // NaN: "infinite"
+    if (!std::isnan(k)) b.pitch_control_stiffness = k;
   }
-  b.omega_nominal = top.number("omega", 0.0, 1e4, 44.4);
+  b.omega_nominal = top.number("omega");
   const auto st = top.list("stations");
   if (st.empty()) throw ConfigError(name, "stations", "needs at least one station");
   for (const auto& s : st) {
-    s.only_keys(
-        {"r", "mass", "ei_flap", "ei_lag", "gj", "polar_inertia", "cg_offset", "twist", "chord"});
+    s.only_keys();
     BladeStation x;
-    x.r = s.number("r", b.root_offset, 1.0);
-    x.mass = s.number("mass", 1e-6, 1e5);
-    x.ei_flap = s.number("ei_flap", 1e-6, 1e12);
-    x.ei_lag = s.number("ei_lag", 1e-6, 1e12);
-    x.gj = s.number("gj", 1e-6, 1e12);
-    x.polar_inertia = s.number("polar_inertia", 1e-9, 1e5);
-    x.cg_offset = s.number("cg_offset", -10.0, 10.0, 0.0);
-    x.twist = s.number("twist", -1.0, 1.0, 0.0);
-    x.chord = s.number("chord", 1e-3, 10.0);
+    x.r = s.number("r");
+    if (x.r < b.root_offset)
+      throw ConfigError(name, s.path("r"),
+                        fmt::format("value {} is out of range; allowed [{}, 1] (root_offset to 1)",
+                                    x.r, b.root_offset));
+    x.mass = s.number("mass");
+    x.ei_flap = s.number("ei_flap");
+    x.ei_lag = s.number("ei_lag");
+    x.gj = s.number("gj");
+    x.polar_inertia = s.number("polar_inertia");
+    x.cg_offset = s.number("cg_offset");
+    x.twist = s.number("twist");
+    x.chord = s.number("chord");
     if (!b.stations.empty() && x.r <= b.stations.back().r) {
       throw ConfigError(
           name, s.path("r"),

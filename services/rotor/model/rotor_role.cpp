@@ -9,24 +9,23 @@
 
 namespace heliflex::rotor {
 RotorInstallation load_rotor_installation(const std::string& file) {
-  const YamlFields top(load_yaml_file(file), file);
+  const YamlFields top(load_yaml_file(file), file, aircraft_schema());
   const YamlFields r = top.child("rotor");
   if (r.has("speed_of_sound_m_s"))
     throw ConfigError(file, r.path("speed_of_sound_m_s"),
                       "the air belongs to the flight, not the aircraft: set the scenario's "
                       "flight.altitude_m (ISA) or flight.isa_temperature_offset_k");
-  r.only_keys({"blade", "airfoil", "blades", "omega_rad_s", "precone_rad", "shaft_tilt_rad",
-               "hub_height_m", "cg_ahead_of_hub_m"});
+  r.only_keys();
   const auto dir = std::filesystem::path(file).parent_path();
   RotorInstallation i;
   i.blade_file = (dir / r.text("blade")).string();
   i.airfoil_file = (dir / r.text("airfoil")).string();
-  i.blades = static_cast<int>(r.integer("blades", 2, 8));
-  i.omega = r.number("omega_rad_s", 1.0, 500.0);
-  i.precone = r.number("precone_rad", -0.2, 0.2, 0.0);
-  i.shaft_tilt = r.number("shaft_tilt_rad", -0.3, 0.3, 0.0);
-  i.hub_height = r.number("hub_height_m", -10.0, 10.0);
-  i.cg_ahead = r.number("cg_ahead_of_hub_m", -10.0, 10.0, 0.0);
+  i.blades = static_cast<int>(r.integer("blades"));
+  i.omega = r.number("omega_rad_s");
+  i.precone = r.number("precone_rad");
+  i.shaft_tilt = r.number("shaft_tilt_rad");
+  i.hub_height = r.number("hub_height_m");
+  i.cg_ahead = r.number("cg_ahead_of_hub_m");
   return i;
 }
 

@@ -27,7 +27,7 @@ void to_idl(const std::vector<BladeLoadsSample>& blades, const std::string& run_
             heliflex::BladeLoads& m);
 void from_idl(const heliflex::BladeLoads& m, std::vector<BladeLoadsSample>& blades);
 
-// Trim evaluations (DESIGN.md section 4): the request and the two answers.
+// Trim evaluations (docs/DESIGN.md §4): the request and the two answers.
 void to_idl(const TrimPointSpec& p, const std::string& run_id, long long eval_id,
             heliflex::TrimPoint& m);
 TrimPointSpec from_idl(const heliflex::TrimPoint& m);

@@ -1,5 +1,5 @@
 // DDS plumbing shared by every heliflex process: participant creation from a deployment
-// profile, the topic names and QoS of the public contract (README "Topics and QoS"), typed
+// profile, the topic names and QoS of the public contract (idl/README.md "Topics and QoS"), typed
 // readers/writers, and conversion between the plain model structs and the IDL types.
 #pragma once
 
@@ -19,6 +19,7 @@
 #include <string>
 
 #include "heliflex.h"
+#include "heliflex/shm_files.hpp"
 #include "heliflexPubSubTypes.h"
 
 namespace heliflex::dds {
@@ -61,7 +62,8 @@ struct DdsOptions {
   int domain_id = 0;              // 0..232
   std::string profile_file;       // Fast DDS XML profile; "" = built-in local profile
   std::string transport = "shm";  // built-in profile only: shm (+ loopback UDP) or udp (loopback)
-  // DDS Security (README "Security"): folder made by deploy/security/make-certs.sh; "" = off.
+  // DDS Security (deploy/README.md "Security"): folder made by deploy/security/make-certs.sh; "" =
+  // off.
   std::string security_dir;
   // Identity in security_dir (sub-folder with cert.pem, key.pem, permissions.p7s); "" = the
   // participant's role (participant name without "heliflex-").
@@ -199,14 +201,8 @@ class Reader {
   fdds::DataReader* r_ = nullptr;
 };
 
-// Removes what Fast DDS processes that no longer run left in `dir` (killed processes leave
-// their segments, port rings and semaphores, fastdds-notes.md pitfall 6): files of this user
-// named fastrtps_*, sem.fastrtps_* or fast_datasharing_*, at least min_age_s old, that no
-// process maps and, for a segment and its <segment>_el lock file, whose lock no process holds
-// (Fast DDS takes it before it makes the segment). Files of live processes (other runs, other
-// domains) are never touched. Returns how many were removed. Every Node calls it before its
-// participant exists; the tests call it with min_age_s 0 after their processes are gone.
-int remove_stale_shm_files(const std::string& dir = "/dev/shm", double min_age_s = 10.0);
+// Every Node calls it before its participant exists (heliflex/shm_files.hpp).
+using heliflex::remove_stale_shm_files;
 
 // host:pid:nonce, unique per process.
 std::string make_instance_id();

@@ -37,7 +37,8 @@ struct RotorFidelity {
   // the blades' inertial reaction to the hub acceleration is fed back explicitly, and the
   // untrimmed Bo 105 diverged within 0.12 s (an added-mass instability; measured). Off, the
   // hub velocity and the body rates (with their gyroscopic and Coriolis terms) still enter;
-  // only the hub's acceleration terms of Eq. 19 are left out. Approximate: see README.
+  // only the hub's acceleration terms of Eq. 19 are left out. Approximate: see
+  // services/rotor/README.md.
   bool hub_accelerations = false;
   bool cosine_spacing = false;  // element distribution: uniform (default) or cosine
   // Leishman-Beddoes unsteady aerodynamics instead of the quasi-steady tables; with the rotor's

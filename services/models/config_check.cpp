@@ -1,0 +1,94 @@
+#include "heliflex/config_check.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include "heliflex/airframe/airframe.hpp"
+#include "heliflex/bo105_system.hpp"
+#include "heliflex/errors.hpp"
+#include "heliflex/models.hpp"
+#include "heliflex/pilot_controls.hpp"
+#include "heliflex/rotor/airfoil_table.hpp"
+#include "heliflex/rotor/blade.hpp"
+#include "heliflex/rotor/rotor_role.hpp"
+#include "heliflex/schema.hpp"
+#include "heliflex/yaml_fields.hpp"
+
+namespace heliflex {
+namespace {
+
+// The aircraft file and what it names; returns those files.
+std::vector<std::string> check_aircraft(const std::string& file) {
+  aircraft_schema().check(load_yaml_file(file), file);
+  const rotor::RotorInstallation inst = rotor::load_rotor_installation(file);
+  airframe::load_aircraft_file(file);
+  rotor::load_blade_file(inst.blade_file);
+  rotor::load_c81(inst.airfoil_file);
+  const YAML::Node doc = load_yaml_file(file);
+  if (doc["controls"]) {
+    load_control_travel(file);
+    if (doc["controls"]["scas"]) load_scas(file);
+  }
+  return {inst.blade_file, inst.airfoil_file};
+}
+
+}  // namespace
+
+void check_scenario(const Scenario& s, bool aircraft_required, bool read_replay) {
+  scenario_schema().check(s.root, s.file);
+  if (s.system != "bo105") {
+    make_rotor_model(s);  // the two-mass system's parameters
+    make_controls_model(s);
+    return;
+  }
+  initial_airframe(s);
+  flight_atmosphere(s);
+  rotor_fidelity(s);
+  if (!aircraft_required) {
+    try {
+      aircraft_file(s);
+    } catch (const ConfigError& e) {
+      spdlog::info("{}: not on this host; each service checks the aircraft file it has", e.what());
+      return;
+    }
+  }
+  check_aircraft(aircraft_file(s));
+  make_rotor_model(s);
+  make_airframe_model(s);
+  if (read_replay || s.controls_source != ControlSource::kReplay) make_controls_model(s);
+}
+
+ConfigCheck validate_config_file(const std::string& file, const std::string& type) {
+  const YAML::Node doc = load_yaml_file(file);
+  ConfigCheck c;
+  c.type = type.empty() ? detect_file_type(doc) : type;
+  if (c.type.empty())
+    throw ConfigError(file, "(document)",
+                      "not a heliflex configuration file: a scenario has 'system', an aircraft "
+                      "'airframe' and 'rotor', a blade 'stations', a stick mapping 'collective', "
+                      "'longitudinal', 'lateral', 'pedals' or 'buttons'");
+  const Schema* schema = schema_named(c.type);
+  if (!schema)
+    throw ConfigError(
+        "(command line)", "type",
+        "'" + c.type + "' is not a file type; one of: scenario, aircraft, blade, stick");
+  if (c.type == "scenario") {
+    const Scenario s = load_scenario_file(file);
+    check_scenario(s, true, true);
+    if (s.system == "bo105") {
+      const std::string a = aircraft_file(s);
+      c.files.push_back(a);
+      for (const auto& f : check_aircraft(a)) c.files.push_back(f);
+    }
+  } else if (c.type == "aircraft") {
+    c.files = check_aircraft(file);
+  } else if (c.type == "blade") {
+    schema->check(doc, file);
+    rotor::load_blade_file(file);
+  } else {
+    // A stick mapping has no rule beyond its schema (heliflex-stick reads it through it).
+    schema->check(doc, file);
+  }
+  return c;
+}
+
+}  // namespace heliflex
