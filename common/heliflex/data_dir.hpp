@@ -11,6 +11,9 @@
 namespace heliflex {
 
 std::filesystem::path data_root();
+// The tree heliflex's libraries are in: `<prefix>` of `<prefix>/lib/libheliflex_core.so` (the
+// program's `<prefix>/bin/..` in a static build), `build/` in a build tree.
+std::filesystem::path install_prefix();
 // data_root() / sub, e.g. data_path("aircraft").
 std::filesystem::path data_path(const std::string& sub);
 

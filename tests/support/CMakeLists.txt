@@ -4,8 +4,7 @@
 add_library(heliflex_testing run.cpp)
 target_include_directories(heliflex_testing PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(heliflex_testing PUBLIC heliflex_core nlohmann_json::nlohmann_json
-  PRIVATE ${CMAKE_DL_LIBS})
+target_link_libraries(heliflex_testing PUBLIC heliflex_core nlohmann_json::nlohmann_json)
 target_compile_options(heliflex_testing PRIVATE ${HELIFLEX_WARNINGS})
 set_target_properties(heliflex_testing PROPERTIES EXPORT_NAME testing)
 

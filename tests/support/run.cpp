@@ -1,6 +1,5 @@
 #include "heliflex/testing/run.hpp"
 
-#include <dlfcn.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -8,6 +7,8 @@
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
+
+#include "heliflex/data_dir.hpp"
 
 namespace heliflex::testing {
 namespace {
@@ -29,13 +30,7 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
 
 std::filesystem::path installed_bin_dir() {
   if (const char* d = std::getenv("HELIFLEX_BIN_DIR"); d && *d) return d;
-  Dl_info info{};
-  if (dladdr(reinterpret_cast<void*>(&installed_bin_dir), &info) != 0 && info.dli_fname) {
-    std::error_code ec;
-    const auto self = std::filesystem::canonical(info.dli_fname, ec);
-    if (!ec) return self.parent_path().parent_path() / "bin";
-  }
-  return "/usr/local/bin";
+  return install_prefix() / "bin";
 }
 
 std::string read_text(const std::filesystem::path& file) {

@@ -77,7 +77,8 @@ struct SimRun {
 SimRun sim(const std::filesystem::path& scenario, const std::filesystem::path& out = {},
            double deadline_s = 120, const std::filesystem::path& bin_dir = {});
 
-// The installed programs' folder (lib/../bin beside this library), or HELIFLEX_BIN_DIR.
+// The installed programs' folder (bin/ of install_prefix(), heliflex/data_dir.hpp), or
+// HELIFLEX_BIN_DIR.
 std::filesystem::path installed_bin_dir();
 Report read_report(const std::filesystem::path& run_folder);
 std::string read_text(const std::filesystem::path& file);
