@@ -217,6 +217,12 @@ Node::~Node() {
   }
 }
 
+const MatchTracker* Node::track_matches(fdds::DataWriter* w) {
+  trackers_.push_back(std::make_unique<MatchTracker>());
+  w->set_listener(trackers_.back().get(), fdds::StatusMask::publication_matched());
+  return trackers_.back().get();
+}
+
 fdds::Topic* Node::topic(const std::string& name, const fdds::TypeSupport& type) {
   auto it = topics_.find(name);
   if (it != topics_.end()) return it->second;

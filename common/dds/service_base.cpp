@@ -8,10 +8,12 @@
 #include <algorithm>
 #include <cctype>
 #include <cerrno>
+#include <chrono>
 #include <csignal>
 #include <cstdlib>
 #include <cstring>
 #include <limits>
+#include <thread>
 
 #include "heliflex/build_id.hpp"
 
@@ -103,6 +105,7 @@ StatusPublisher::StatusPublisher(Node& node, const std::string& service,
                                  const std::string& instance)
     : writer_(node, topic::kServiceStatus, QosClass::kState),
       instance_(instance.empty() ? make_instance_id() : instance) {
+  writer_.track_matches();
   status_.service(service);
   status_.instance(instance_);
   status_.build_id(build_id());
@@ -119,6 +122,17 @@ StatusPublisher::StatusPublisher(Node& node, const std::string& service,
       lk.lock();
     }
   });
+}
+
+bool StatusPublisher::flush_to(const eprosima::fastrtps::rtps::GuidPrefix_t& participant,
+                               double timeout_s) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto left = [&] {
+    return timeout_s - std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  };
+  while (!writer_.matched_participant(participant) && left() > 0)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  return writer_.matched_participant(participant) && writer_.wait_acked(std::max(0.0, left()));
 }
 
 StatusPublisher::~StatusPublisher() {

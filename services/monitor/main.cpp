@@ -89,10 +89,14 @@ class Monitor {
         ws_.wait(active, eprosima::fastrtps::Duration_t(0, 100'000'000));
       }
       if (!rec_) {
-        if (config_r_.take(config_)) {
+        eprosima::fastrtps::rtps::GuidPrefix_t supervisor;
+        if (config_r_.take(config_, &supervisor)) {
           if (!open_run()) {
             status_.set_state(heliflex::SERVICE_ERROR, "run folder taken");
-            status_.flush(0.5);  // seen by the supervisor (report.observers) before we go
+            // Seen by the supervisor (report.observers) before we go: its reader may match
+            // this writer only after the config came (at most 2 s).
+            if (!status_.flush_to(supervisor, 2.0))
+              spdlog::warn("the supervisor did not take this monitor's status within 2 s");
             return exit_code::kConfig;
           }
         } else if (seconds_since(start) > wait_s_) {

@@ -6,6 +6,7 @@
 #include <fastdds/dds/core/condition/WaitSet.hpp>
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/DataWriterListener.hpp>
 #include <fastdds/dds/publisher/Publisher.hpp>
 #include <fastdds/dds/subscriber/DataReader.hpp>
 #include <fastdds/dds/subscriber/DataReaderListener.hpp>
@@ -16,7 +17,9 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <set>
 #include <string>
+#include <vector>
 
 #include "heliflex.h"
 #include "heliflex/shm_files.hpp"
@@ -89,6 +92,30 @@ DdsOptions options_from_env();
 // Throws ConfigError if the domain id is out of range or the profile cannot be loaded.
 void validate(const DdsOptions& o);
 
+// The participants whose readers a writer has matched (Fast DDS 2.9.1 has no
+// DataWriter::get_matched_subscriptions: it returns RETCODE_UNSUPPORTED, measured).
+class MatchTracker final : public fdds::DataWriterListener {
+ public:
+  void on_publication_matched(fdds::DataWriter*,
+                              const fdds::PublicationMatchedStatus& st) override {
+    eprosima::fastrtps::rtps::GUID_t g;
+    eprosima::fastrtps::rtps::iHandle2GUID(g, st.last_subscription_handle);
+    std::lock_guard<std::mutex> lk(mu_);
+    if (st.current_count_change > 0) readers_.insert(g);
+    if (st.current_count_change < 0) readers_.erase(g);
+  }
+  bool has_participant(const eprosima::fastrtps::rtps::GuidPrefix_t& p) const {
+    std::lock_guard<std::mutex> lk(mu_);
+    for (const auto& g : readers_)
+      if (g.guidPrefix == p) return true;
+    return false;
+  }
+
+ private:
+  mutable std::mutex mu_;
+  std::set<eprosima::fastrtps::rtps::GUID_t> readers_;
+};
+
 class Node {
  public:
   Node(const DdsOptions& opt, const std::string& participant_name);
@@ -103,6 +130,9 @@ class Node {
   fdds::DataReader* reader(const std::string& topic_name, const fdds::TypeSupport& type,
                            QosClass qos, bool best_effort = false);
   fdds::DomainParticipant* participant() { return participant_; }
+  // A MatchTracker listening to `w`, owned here so that it outlives the writer (deleted with
+  // the participant's entities before the trackers go).
+  const MatchTracker* track_matches(fdds::DataWriter* w);
 
  private:
   fdds::Topic* topic(const std::string& name, const fdds::TypeSupport& type);
@@ -110,6 +140,7 @@ class Node {
   fdds::Publisher* publisher_ = nullptr;
   fdds::Subscriber* subscriber_ = nullptr;
   std::map<std::string, fdds::Topic*> topics_;
+  std::vector<std::unique_ptr<MatchTracker>> trackers_;
 };
 
 // A generated PubSubType whose getKey may be called from several threads at once. fastddsgen's
@@ -139,7 +170,12 @@ class Writer {
  public:
   Writer() = default;
   Writer(Node& n, const char* topic_name, QosClass q, bool asynchronous = false)
-      : type_(new KeySafe<PST>()), w_(n.writer(topic_name, type_, q, asynchronous)) {}
+      : type_(new KeySafe<PST>()), w_(n.writer(topic_name, type_, q, asynchronous)), node_(&n) {}
+  // Remembers which participants' readers match from now on (matched_participant).
+  void track_matches() { tracker_ = node_->track_matches(w_); }
+  bool matched_participant(const eprosima::fastrtps::rtps::GuidPrefix_t& p) const {
+    return tracker_ && tracker_->has_participant(p);
+  }
   bool write(T& sample) { return w_->write(&sample); }
   // The Fast DDS return code of a write (RETCODE_OK = 0), for diagnostics.
   int write_code(T& sample) { return w_->write(&sample, fdds::HANDLE_NIL)(); }
@@ -159,6 +195,8 @@ class Writer {
  private:
   fdds::TypeSupport type_;
   fdds::DataWriter* w_ = nullptr;
+  Node* node_ = nullptr;
+  const MatchTracker* tracker_ = nullptr;
 };
 
 template <class T, class PST>
@@ -169,11 +207,13 @@ class Reader {
       : type_(new KeySafe<PST>()), r_(n.reader(topic_name, type_, q, best_effort)) {
     r_->get_statuscondition().set_enabled_statuses(fdds::StatusMask::data_available());
   }
-  // Takes the next valid sample; false when none is left.
-  bool take(T& sample) {
+  // Takes the next valid sample; false when none is left. `from`: the writer's participant.
+  bool take(T& sample, eprosima::fastrtps::rtps::GuidPrefix_t* from = nullptr) {
     fdds::SampleInfo info;
     while (r_->take_next_sample(&sample, &info) == ReturnCode_t::RETCODE_OK) {
-      if (info.valid_data) return true;
+      if (!info.valid_data) continue;
+      if (from) *from = info.sample_identity.writer_guid().guidPrefix;
+      return true;
     }
     return false;
   }

@@ -89,6 +89,10 @@ class StatusPublisher {
   const std::string& instance() const { return instance_; }
   // Waits at most timeout_s until every reader has the last status (before a quick exit).
   bool flush(double timeout_s) { return writer_.wait_acked(timeout_s); }
+  // The same, first waiting (within the same timeout_s) until a reader of `participant` (the
+  // supervisor's, say) has matched: a reader that has not matched yet is not waited for by
+  // flush, and a process that exits at once would be gone before it is seen.
+  bool flush_to(const eprosima::fastrtps::rtps::GuidPrefix_t& participant, double timeout_s);
 
  private:
   // Writes the current fields (under write_mu_, so samples leave in the order they were taken).
