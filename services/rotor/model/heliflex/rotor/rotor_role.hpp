@@ -58,6 +58,10 @@ RotorInstallation load_rotor_installation(const std::string& aircraft_file);
 class RotorRole final : public heliflex::RotorModel {
  public:
   RotorRole(const RotorInstallation& inst, const RotorFidelity& fid, double dt);
+  // The aerodynamics hold pointers to this object's own inflow models (set_inflow): a copy or
+  // a move would point into the original.
+  RotorRole(const RotorRole&) = delete;
+  RotorRole& operator=(const RotorRole&) = delete;
   void step(const heliflex::ControlSample& c, const heliflex::AirframeSample& a, std::int64_t k,
             double t, double dt, heliflex::RotorOutput& out) override;
   heliflex::RotorOutput make_output() const override;
