@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
@@ -176,6 +177,21 @@ std::vector<double> schema_numbers(const SchemaKey& k, const YAML::Node& v, cons
   return out;
 }
 
+void schema_known_keys(const YAML::Node& map, const std::vector<std::string>& known,
+                       const std::string& file, const std::string& prefix) {
+  auto path = [&prefix](const std::string& k) { return prefix.empty() ? k : prefix + "." + k; };
+  for (const auto& kv : map) {
+    // A key that is not a plain scalar ("? [a, b]: ..." or "? {a: 1}: ...") names nothing.
+    if (!kv.first.IsScalar())
+      throw ConfigError(file,
+                        path("(key at line " + std::to_string(kv.first.Mark().line + 1) + ")"),
+                        "keys must be plain names");
+    if (std::find(known.begin(), known.end(), kv.first.Scalar()) == known.end())
+      throw ConfigError(file, path(kv.first.Scalar()),
+                        "unknown key; known keys here: " + join(known, ", "));
+  }
+}
+
 // ---- the schema ----
 
 std::string Schema::normalize(const std::string& path) {
@@ -300,17 +316,11 @@ void Schema::check_map(const YAML::Node& n, const std::string& file,
   const std::string schema_path = normalize(path);
   const std::vector<std::string> known = children(schema_path);
   auto child_path = [&](const std::string& k) { return path.empty() ? k : path + "." + k; };
+  schema_known_keys(n, known, file, path);
   for (const auto& kv : n) {
-    if (!kv.first.IsScalar())
-      throw ConfigError(
-          file, child_path("(key at line " + std::to_string(kv.first.Mark().line + 1) + ")"),
-          "keys must be plain names");
-    const std::string k = kv.first.Scalar();
-    const SchemaKey* key = find(child_path(k));
-    if (!key)
-      throw ConfigError(file, child_path(k), "unknown key; known keys here: " + join(known, ", "));
     if (kv.second.IsNull()) continue;  // "key:" with no value is an absent key
-    check_value(*key, kv.second, file, child_path(k));
+    const std::string k = kv.first.Scalar();
+    check_value(*find(child_path(k)), kv.second, file, child_path(k));
   }
   for (const auto& name : known) {
     const SchemaKey& key = *find(child_path(name));

@@ -106,22 +106,7 @@ void YamlFields::only_keys(const std::vector<std::string>& known) const {
     if (!schema_->find(path(n)))
       throw std::logic_error("the " + schema_->file_type() + " schema has no key " +
                              Schema::normalize(path(n)));
-  if (!node_.IsMap()) return;
-  for (const auto& kv : node_) {
-    // A key that is not a plain scalar ("? [a, b]: ..." or "? {a: 1}: ...") names nothing.
-    if (!kv.first.IsScalar())
-      throw ConfigError(file_,
-                        path("(key at line " + std::to_string(kv.first.Mark().line + 1) + ")"),
-                        "keys must be plain names");
-    const std::string k = kv.first.Scalar();
-    bool ok = false;
-    for (const auto& n : known) ok = ok || (n == k);
-    if (!ok) {
-      std::string list;
-      for (const auto& a : known) list += (list.empty() ? "" : ", ") + a;
-      throw ConfigError(file_, path(k), "unknown key; known keys here: " + list);
-    }
-  }
+  if (node_.IsMap()) schema_known_keys(node_, known, file_, prefix_);
 }
 
 YAML::Node load_yaml_text(const std::string& text, const std::string& name) {

@@ -22,6 +22,9 @@ std::string schema_text(const SchemaKey& k, const YAML::Node& v, const std::stri
                         const std::string& where);
 std::string schema_choice(const SchemaKey& k, const YAML::Node& v, const std::string& file,
                           const std::string& where);
+// Every key of `map` is a plain name in `known`; else ConfigError at prefix.key listing them.
+void schema_known_keys(const YAML::Node& map, const std::vector<std::string>& known,
+                       const std::string& file, const std::string& prefix);
 std::vector<double> schema_numbers(const SchemaKey& k, const YAML::Node& v, const std::string& file,
                                    const std::string& where);
 

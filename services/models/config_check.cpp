@@ -16,29 +16,28 @@
 namespace heliflex {
 namespace {
 
-// The aircraft file and what it names; returns those files.
-std::vector<std::string> check_aircraft(const std::string& file) {
-  aircraft_schema().check(load_yaml_file(file), file);
-  const rotor::RotorInstallation inst = rotor::load_rotor_installation(file);
-  airframe::load_aircraft_file(file);
-  rotor::load_blade_file(inst.blade_file);
-  rotor::load_c81(inst.airfoil_file);
-  const YAML::Node doc = load_yaml_file(file);
+// The aircraft file against its schema, and its controls section (travel, SCAS gains) as the
+// controls read it, also when the scenario flies neither; returns the file and the files it
+// names (blade, C81).
+std::vector<std::string> aircraft_files(const std::string& file, const YAML::Node& doc) {
+  aircraft_schema().check(doc, file);
   if (doc["controls"]) {
     load_control_travel(file);
     if (doc["controls"]["scas"]) load_scas(file);
   }
-  return {inst.blade_file, inst.airfoil_file};
+  const rotor::RotorInstallation inst = rotor::load_rotor_installation(file);
+  return {file, inst.blade_file, inst.airfoil_file};
 }
 
 }  // namespace
 
-void check_scenario(const Scenario& s, bool aircraft_required, bool read_replay) {
+std::vector<std::string> check_scenario(const Scenario& s, bool aircraft_required,
+                                        bool read_replay) {
   scenario_schema().check(s.root, s.file);
   if (s.system != "bo105") {
     make_rotor_model(s);  // the two-mass system's parameters
     make_controls_model(s);
-    return;
+    return {};
   }
   initial_airframe(s);
   flight_atmosphere(s);
@@ -48,13 +47,16 @@ void check_scenario(const Scenario& s, bool aircraft_required, bool read_replay)
       aircraft_file(s);
     } catch (const ConfigError& e) {
       spdlog::info("{}: not on this host; each service checks the aircraft file it has", e.what());
-      return;
+      return {};
     }
   }
-  check_aircraft(aircraft_file(s));
+  // The models read the rest of it: rotor, blade and C81, airframe.
+  const std::string a = aircraft_file(s);
+  std::vector<std::string> files = aircraft_files(a, load_yaml_file(a));
   make_rotor_model(s);
   make_airframe_model(s);
   if (read_replay || s.controls_source != ControlSource::kReplay) make_controls_model(s);
+  return files;
 }
 
 ConfigCheck validate_config_file(const std::string& file, const std::string& type) {
@@ -72,15 +74,13 @@ ConfigCheck validate_config_file(const std::string& file, const std::string& typ
         "(command line)", "type",
         "'" + c.type + "' is not a file type; one of: scenario, aircraft, blade, stick");
   if (c.type == "scenario") {
-    const Scenario s = load_scenario_file(file);
-    check_scenario(s, true, true);
-    if (s.system == "bo105") {
-      const std::string a = aircraft_file(s);
-      c.files.push_back(a);
-      for (const auto& f : check_aircraft(a)) c.files.push_back(f);
-    }
+    c.files = check_scenario(load_scenario_file(file), true, true);
   } else if (c.type == "aircraft") {
-    c.files = check_aircraft(file);
+    c.files = aircraft_files(file, doc);
+    c.files.erase(c.files.begin());  // the file itself
+    airframe::load_aircraft_file(file);
+    rotor::load_blade_file(c.files[0]);
+    rotor::load_c81(c.files[1]);
   } else if (c.type == "blade") {
     schema->check(doc, file);
     rotor::load_blade_file(file);

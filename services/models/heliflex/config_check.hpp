@@ -22,7 +22,9 @@ ConfigCheck validate_config_file(const std::string& file, const std::string& typ
 
 // A scenario's every section, before any service is started. The aircraft file (and what it
 // names) only if this host has it or `aircraft_required`; a replay's controls.csv only with
-// `read_replay` (it is the controls host's file). Throws ConfigError.
-void check_scenario(const Scenario& s, bool aircraft_required, bool read_replay);
+// `read_replay` (it is the controls host's file). Returns the aircraft file and the files it
+// names, if it was checked. Throws ConfigError.
+std::vector<std::string> check_scenario(const Scenario& s, bool aircraft_required,
+                                        bool read_replay);
 
 }  // namespace heliflex
