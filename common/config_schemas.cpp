@@ -80,8 +80,13 @@ void fill_scenario(Schema& s) {
   s.integer("fidelity.inflow_radial_power", 0, 20,
             "custom Peters-He: highest radial power (at least inflow_harmonics)")
       .when_absent("required with custom");
-  s.boolean("fidelity.wake_distortion", false,
-            "Zhao-Prasad wake distortion: not available in this build, only false");
+  s.choice("fidelity.wake_distortion", {"none", "curvature"},
+           "curvature: wake curvature on the inflow, a reconstruction of Zhao-Prasad-Peters "
+           "(docs/DESIGN.md section 4)")
+      .def_text("none");
+  s.number("fidelity.wake_curvature_kr", 0, 3, "",
+           "wake_distortion curvature: the curvature gain K_R")
+      .when_absent("1.5 to 20 kt equivalent airspeed, linear to 0 at 40 kt");
   s.boolean("fidelity.unsteady_aero", false, "Leishman-Beddoes unsteady aerodynamics");
   s.number("fidelity.modal_damping", 0, 0.5, "", "structural damping ratio of every mode").def(0);
   s.boolean("fidelity.hub_accelerations", false,

@@ -3,10 +3,23 @@
 #   rates.png (body rates), attitude.png (Euler angles), rotor.png (thrust and power),
 #   blade_loads.png (blade 1 flap, lag and torsion moments at the stations over the last
 #   revolution, against azimuth). Needs gnuplot (deploy/setup.sh installs gnuplot-nox).
-#   deploy/plot.sh RUN_FOLDER
+#   With --compare OTHER_RUN_FOLDER also rates_compare.png: the body rates of both runs, the
+#   other dashed (for example the same scenario with and without wake curvature).
+#   deploy/plot.sh RUN_FOLDER [--compare OTHER_RUN_FOLDER]
 set -euo pipefail
-dir="${1:?usage: deploy/plot.sh RUN_FOLDER}"
+usage="usage: deploy/plot.sh RUN_FOLDER [--compare OTHER_RUN_FOLDER]"
+dir="${1:?$usage}"
+other=""
+if [ $# -gt 1 ]; then
+  [ "$2" = "--compare" ] && [ $# -eq 3 ] || { echo "deploy/plot.sh: $usage" >&2; exit 2; }
+  other="$3"
+fi
 [ -f "$dir/rotor_loads.csv" ] || { echo "deploy/plot.sh: $dir has no rotor_loads.csv (not a run folder)" >&2; exit 2; }
+if [ -n "$other" ]; then
+  [ -f "$other/airframe_state.csv" ] && [ -f "$dir/airframe_state.csv" ] ||
+    { echo "deploy/plot.sh: --compare needs two run folders with airframe_state.csv ($dir, $other)" >&2; exit 2; }
+  other="$(cd "$other" && pwd)"
+fi
 command -v gnuplot >/dev/null || { echo "deploy/plot.sh: gnuplot not found (run deploy/setup.sh)" >&2; exit 2; }
 cd "$dir"
 # gnuplot with the settings every figure shares, the figure's commands from stdin.
@@ -59,5 +72,21 @@ plot '.blade1_rev.csv' using ($4*57.2958):6 with points pt 7 ps 0.6 title 'flap,
      '' using ($4*57.2958):8 with points pt 9 ps 0.6 title 'torsion, station 1'
 GP
   rm -f .blade1.csv .blade1_rev.csv
+fi
+if [ -n "$other" ]; then
+  this_name="$(basename "$PWD")" other_name="$(basename "$other")"
+  plot <<GP
+set xlabel 'time (s)'
+set termoption noenhanced
+set output 'rates_compare.png'
+set title 'Body rates: $this_name (solid) and $other_name (dashed)'
+set ylabel 'deg/s'
+plot 'airframe_state.csv' skip 1 using 2:(\$9*57.2958) with lines lw 2 lc 1 title 'p, $this_name', \\
+     '' skip 1 using 2:(\$10*57.2958) with lines lw 2 lc 2 title 'q, $this_name', \\
+     '' skip 1 using 2:(\$11*57.2958) with lines lw 2 lc 3 title 'r, $this_name', \\
+     '$other/airframe_state.csv' skip 1 using 2:(\$9*57.2958) with lines lw 2 dt 2 lc 1 title 'p, $other_name', \\
+     '' skip 1 using 2:(\$10*57.2958) with lines lw 2 dt 2 lc 2 title 'q, $other_name', \\
+     '' skip 1 using 2:(\$11*57.2958) with lines lw 2 dt 2 lc 3 title 'r, $other_name'
+GP
 fi
 ls -1 "$PWD"/*.png

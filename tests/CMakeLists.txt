@@ -23,7 +23,8 @@ add_executable(validation_tests validation/two_mass_test.cpp validation/modes_te
   validation/airframe_test.cpp validation/rotor_numerics_test.cpp validation/kinematics_test.cpp
   validation/loads_test.cpp validation/elastic_rotor_test.cpp validation/rotor_aero_test.cpp
   validation/trim_test.cpp validation/leishman_beddoes_test.cpp
-  validation/peters_he_test.cpp validation/atmosphere_test.cpp validation/section_test.cpp)
+  validation/peters_he_test.cpp validation/atmosphere_test.cpp validation/section_test.cpp
+  validation/wake_curvature_test.cpp)
 target_link_libraries(validation_tests PRIVATE heliflex_models GTest::gtest_main)
 target_compile_definitions(validation_tests PRIVATE HELIFLEX_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 target_compile_options(validation_tests PRIVATE ${HELIFLEX_WARNINGS})
@@ -61,6 +62,11 @@ gtest_discover_tests(observer_tests PROPERTIES LABELS integration TIMEOUT 240 RU
 add_test(NAME deploy.run_sh
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/integration/run_sh_test.sh ${CMAKE_SOURCE_DIR} 165)
 set_tests_properties(deploy.run_sh PROPERTIES LABELS integration TIMEOUT 180 RUN_SERIAL ON)
+
+# deploy/plot.sh (and --compare) and deploy/plot-trim.sh on short heliflex-sim runs (gnuplot).
+add_test(NAME deploy.plot_sh
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/integration/plot_sh_test.sh ${CMAKE_SOURCE_DIR})
+set_tests_properties(deploy.plot_sh PROPERTIES LABELS integration TIMEOUT 120)
 
 # Security and input-rejection tests, serial: DDS Security's start-up (handshakes, key
 # exchange) is the part of Fast DDS 2.9.1 that fails under load (README "Security").

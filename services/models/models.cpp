@@ -118,8 +118,7 @@ rotor::RotorFidelity rotor_fidelity(const Scenario& s) {
     f.cosine_spacing = fd->choice("element_spacing") == "cosine";
     f.backward_difference_rates = fd->choice("elastic_rates") == "backward_difference";
     if (fd->has("blade_load_stations")) f.load_stations = fd->numbers("blade_load_stations");
-    // Peters-He by a named state count or explicitly (custom); wake distortion is refused by
-    // name until it lands, never silently replaced.
+    // Peters-He by a named state count or explicitly (custom).
     const std::string states = fd->choice("inflow_states");
     if (states == "custom") {
       f.inflow_harmonics = static_cast<int>(fd->integer("inflow_harmonics"));
@@ -136,9 +135,13 @@ rotor::RotorFidelity rotor_fidelity(const Scenario& s) {
       f.inflow_harmonics = hp.first;
       f.inflow_radial_power = hp.second;
     }
-    if (fd->boolean("wake_distortion"))
-      throw ConfigError(s.file, "fidelity.wake_distortion",
-                        "not available in this build; allowed: false");
+    f.wake_curvature = fd->choice("wake_distortion") == "curvature";
+    if (fd->has("wake_curvature_kr")) {
+      if (!f.wake_curvature)
+        throw ConfigError(s.file, "fidelity.wake_curvature_kr",
+                          "only with wake_distortion: curvature");
+      f.wake_curvature_kr = fd->number("wake_curvature_kr");
+    }
     f.unsteady_aero = fd->boolean("unsteady_aero");
   }
   return f;

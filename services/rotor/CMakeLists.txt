@@ -2,7 +2,7 @@
 add_library(heliflex_rotor_model model/blade.cpp model/assumed_modes.cpp model/modal_analysis.cpp
   model/finite_difference.cpp model/modal_response.cpp model/frames.cpp model/kinematics.cpp
   model/airfoil_table.cpp model/loads.cpp model/multiblade.cpp model/elastic_rotor.cpp
-  model/blade_element.cpp model/uniform_inflow.cpp model/rotor_role.cpp model/leishman_beddoes.cpp model/peters_he.cpp
+  model/blade_element.cpp model/uniform_inflow.cpp model/rotor_role.cpp model/leishman_beddoes.cpp model/peters_he.cpp model/wake_curvature.cpp
   model/section.cpp)
 target_include_directories(heliflex_rotor_model PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/model> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)

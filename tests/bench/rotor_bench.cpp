@@ -15,6 +15,7 @@
 #include "heliflex/rotor/leishman_beddoes.hpp"
 #include "heliflex/rotor/peters_he.hpp"
 #include "heliflex/rotor/uniform_inflow.hpp"
+#include "heliflex/rotor/wake_curvature.hpp"
 
 using namespace heliflex::rotor;
 
@@ -150,6 +151,45 @@ int main() {
           s = std::min(s, time_steps(0, steps, [&](int i) { step(warm + block * steps + i); }));
         std::printf("| %d | %d | %d | %.4f |\n", n, modes, elements, s / (steps * c.dt));
       }
+  // Wake curvature: the same rotor near hover (17 kt) pitching and rolling, with and without
+  // the curvature on its Peters-He inflow, blocks interleaved (fastest of 3 each).
+  std::printf(
+      "\nWake curvature: CTR at 17 kt, p 0.2 q 0.1 rad/s, Leishman-Beddoes, 62 states, 6 modes, "
+      "20 elements (fastest of 3 interleaved blocks of 1000 steps)\n");
+  std::printf("| wake curvature | CTR |\n|---|---|\n");
+  {
+    double best[2] = {1e9, 1e9};
+    for (int block = 0; block < 3; ++block)
+      for (int with : {0, 1}) {
+        RotorConfig c;
+        c.modes = 6;
+        c.elements = 20;
+        c.modal_damping = 0.05;
+        ElasticRotor rotor(b, c);
+        PetersHeInflow ph(b.radius, c.omega, 1.225, 8, 10, rotor.element_radii(),
+                          rotor.element_widths(), c.blades);
+        WakeCurvature wc(ph, b.radius, c.omega, 1.225);
+        UnsteadyAerodynamics lb(table, 1.225, 340.3, c.blades, c.elements, c.dt,
+                                on_rotor_constants());
+        lb.set_inflow(with ? static_cast<const InducedVelocity*>(&wc) : &ph);
+        RotorOutputs out;
+        RotorInputs in;
+        in.theta0 = 6.3 * 0.01745;
+        in.hub.velocity_o = Vec3(8.75, 0, 0);
+        in.hub.rates_o = Vec3(-0.2, 0.1, 0);
+        const auto step = [&](int i) {
+          rotor.step(i * c.dt, in, lb, out);
+          ph.advance(in.hub.velocity_o, out.element_thrust, out.blade_azimuth, c.dt);
+          if (with)
+            wc.advance(in.hub.velocity_o, in.hub.rates_o, out.flap.x1c, out.flap.x1s,
+                       ph.first_harmonic(), c.dt);
+        };
+        time_steps(200, 0, step);
+        best[with] = std::min(best[with], time_steps(0, 1000, [&](int i) { step(200 + i); }));
+      }
+    std::printf("| without | %.4f |\n| with | %.4f |\n", best[0] / (1000 * 0.002),
+                best[1] / (1000 * 0.002));
+  }
   {
     LeishmanBeddoes model(table);
     LeishmanBeddoesState st;

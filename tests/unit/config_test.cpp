@@ -1,6 +1,7 @@
 // Unit tests of configuration loading and validation (common/).
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <fstream>
 #include <sstream>
 
@@ -108,6 +109,7 @@ TEST(TwoMass, ModelSectionValidated) {
 }  // namespace heliflex
 
 #include "heliflex/models.hpp"
+#include "heliflex/rotor/rotor_role.hpp"
 
 namespace heliflex {
 namespace {
@@ -124,6 +126,28 @@ std::string rotor_error_of(const std::string& fidelity) {
     return e.what();
   }
   return "";
+}
+
+// fidelity.wake_distortion and wake_curvature_kr reach the rotor model.
+TEST(Bo105Scenario, WakeCurvatureReachesTheRotor) {
+  auto scenario = [](const std::string& fidelity) {
+    return parse_scenario(
+        "system: bo105\naircraft: bo105.yaml\nrun: {dt_s: 0.002, duration_s: "
+        "0.1}\nfidelity: " +
+            fidelity + "\n",
+        "b.yaml");
+  };
+  const Scenario fixed = scenario("{wake_distortion: curvature, wake_curvature_kr: 0.5}");
+  EXPECT_TRUE(rotor_fidelity(fixed).wake_curvature);
+  EXPECT_EQ(rotor_fidelity(fixed).wake_curvature_kr, 0.5);
+  auto model = make_rotor_model(fixed);
+  ASSERT_NE(dynamic_cast<rotor::RotorRole&>(*model).wake_curvature(), nullptr);
+  const Scenario scheduled = scenario("{wake_distortion: curvature, inflow_states: 15}");
+  EXPECT_TRUE(std::isnan(rotor_fidelity(scheduled).wake_curvature_kr));
+  model = make_rotor_model(scheduled);
+  ASSERT_NE(dynamic_cast<rotor::RotorRole&>(*model).wake_curvature(), nullptr);
+  model = make_rotor_model(scenario("{wake_distortion: none}"));
+  EXPECT_EQ(dynamic_cast<rotor::RotorRole&>(*model).wake_curvature(), nullptr);
 }
 
 // Wind-tunnel trim targets are required and range-checked.
@@ -167,8 +191,14 @@ TEST(Bo105Scenario, FidelityOptionsValidated) {
   EXPECT_EQ(rotor_error_of("{unsteady_aero: true}"), "");
   EXPECT_EQ(rotor_error_of("{unsteady_aero: 3}"),
             "b.yaml: fidelity.unsteady_aero: must be true or false");
+  EXPECT_EQ(rotor_error_of("{wake_distortion: curvature}"), "");
+  EXPECT_EQ(rotor_error_of("{wake_distortion: curvature, wake_curvature_kr: 1.0}"), "");
   EXPECT_EQ(rotor_error_of("{wake_distortion: true}"),
-            "b.yaml: fidelity.wake_distortion: not available in this build; allowed: false");
+            "b.yaml: fidelity.wake_distortion: 'true' is not allowed; one of: none, curvature");
+  EXPECT_EQ(rotor_error_of("{wake_distortion: curvature, wake_curvature_kr: 4}"),
+            "b.yaml: fidelity.wake_curvature_kr: value 4 is out of range; allowed [0, 3]");
+  EXPECT_EQ(rotor_error_of("{wake_curvature_kr: 1.0}"),
+            "b.yaml: fidelity.wake_curvature_kr: only with wake_distortion: curvature");
   EXPECT_EQ(rotor_error_of("{modes_per_dof: 40}"),
             "b.yaml: fidelity.modes_per_dof: value 40 is out of range; allowed [1, 12]");
   EXPECT_EQ(rotor_error_of("{blade_load_stations: [1.5]}"),

@@ -1,5 +1,6 @@
 // "No heap allocation inside a time step": counts calls of the global operator new while the
-// Bo 105 rotor role (elastic rotor, blade-element aerodynamics, uniform inflow, blade loads) and
+// Bo 105 rotor role (elastic rotor, blade-element aerodynamics, uniform inflow with wake
+// curvature, blade loads) and
 // the airframe role step, after the first steps have sized every buffer. Its own executable,
 // because it replaces the global allocation functions.
 #include <gtest/gtest.h>
@@ -33,7 +34,8 @@ namespace {
 TEST(NoAllocation, RotorAndAirframeStepsAllocateNothing) {
   const Scenario s = parse_scenario(
       "system: bo105\naircraft: bo105.yaml\nflight: {speed_kt: 40, altitude_m: 100}\n"
-      "fidelity: {modes_per_dof: 6, elements: 20}\nrun: {dt_s: 0.002, duration_s: 1}\n"
+      "fidelity: {modes_per_dof: 6, elements: 20, wake_distortion: curvature}\nrun: {dt_s: 0.002, "
+      "duration_s: 1}\n"
       "controls: {trim: {theta0_deg: 8, theta1s_deg: -2, theta0tr_deg: 6}}\n",
       "alloc.yaml");
   auto controls = make_controls_model(s);

@@ -86,6 +86,10 @@ PetersHeInflow::PetersHeInflow(double R, double omega, double rho, int max_m, in
   for (int m = 0; m <= max_m; ++m)
     for (int n = m + 1; n <= Q + 1; n += 2) {
       if (m > 0 && blades > 0 && m % blades == 0) passage_.emplace_back(cos_.size(), sin_.size());
+      if (m == 1 && n == 2) {
+        cos12_ = static_cast<Eigen::Index>(cos_.size());
+        sin12_ = static_cast<Eigen::Index>(sin_.size());
+      }
       cos_.push_back({m, n});
       if (m > 0) sin_.push_back({m, n});
     }
@@ -145,6 +149,17 @@ void PetersHeInflow::build_L(double X) {
 
 double PetersHeInflow::lambda0() const {
   return std::sqrt(3.0) * a_(0);
+}
+
+FirstHarmonicInflow PetersHeInflow::first_harmonic() const {
+  const double k = std::sqrt(7.5);  // shape(1, 2, r) = sqrt(15/2) r
+  FirstHarmonicInflow f;
+  f.lambda =
+      Vec3(lambda0(), sin12_ >= 0 ? k * b_(sin12_) : 0.0, cos12_ >= 0 ? k * a_(cos12_) : 0.0);
+  f.lambda_mean = lambda_mean_ < 0 ? lambda0() : lambda_mean_;
+  f.skew_x = std::max(X_, 0.0);
+  f.wind_azimuth = psi_wind_;
+  return f;
 }
 
 double PetersHeInflow::thrust_coefficient(double T) const {

@@ -63,6 +63,12 @@ RotorRole::RotorRole(const RotorInstallation& inst, const RotorFidelity& fid, do
     induced = &*peters_he_;
     aero_.set_inflow(induced);
   }
+  if (fid.wake_curvature) {
+    curvature_.emplace(*induced, load_blade_file(inst.blade_file).radius, inst.omega,
+                       inst.air_density, fid.wake_curvature_kr);
+    induced = &*curvature_;
+    aero_.set_inflow(induced);
+  }
   if (fid.unsteady_aero) {
     unsteady_.emplace(table_, inst.air_density, inst.speed_of_sound, inst.blades, fid.elements, dt,
                       on_rotor_constants());
@@ -109,6 +115,9 @@ void RotorRole::step(const heliflex::ControlSample& c, const heliflex::AirframeS
     peters_he_->advance(in.hub.velocity_o, out_.element_thrust, out_.blade_azimuth, dt);
   else
     inflow_.advance(in.hub.velocity_o, out_.aero_force_o.z(), dt);
+  if (curvature_)
+    curvature_->advance(in.hub.velocity_o, in.hub.rates_o, out_.flap.x1c, out_.flap.x1s,
+                        peters_he_ ? peters_he_->first_harmonic() : inflow_.first_harmonic(), dt);
   const FuselageRotorLoads f = rotor_loads_on_fuselage(gamma_, out_.force_o, out_.moment_o,
                                                        inst_.hub_height, inst_.cg_ahead);
   auto& L = out.loads;

@@ -34,6 +34,7 @@
 #include <vector>
 
 #include "heliflex/rotor/blade_element.hpp"
+#include "heliflex/rotor/wake_curvature.hpp"
 
 namespace heliflex::rotor {
 
@@ -68,6 +69,10 @@ class PetersHeInflow final : public InducedVelocity {
   int states() const { return static_cast<int>(cos_.size() + sin_.size()); }
   double lambda0() const;  // the uniform (momentum) part, sqrt(3) alpha_1^0
   double skew_x() const { return X_; }
+  // For the wake curvature: sqrt(3) alpha_1^0, sqrt(15/2) beta_2^1, sqrt(15/2) alpha_2^1 (their
+  // shapes are 1 and r exactly; 0 for a state the model lacks), the one-revolution mean inflow,
+  // the skew and the downstream direction.
+  FirstHarmonicInflow first_harmonic() const;
   double thrust_coefficient(double thrust_n) const;
   // All states, cosine then sine (for the RotorState topic).
   void copy_states(std::vector<double>& out) const;
@@ -106,8 +111,9 @@ class PetersHeInflow final : public InducedVelocity {
   std::vector<std::pair<std::size_t, std::size_t>> passage_;
   std::vector<std::pair<double, double>> passage_turn_;
   double passage_dt_ = -1;
-  double psi_wind_ = 0;      // azimuth of the downstream direction in O
-  double lambda_mean_ = -1;  // lambda0 through a one-revolution lag (skew, mass flow)
+  double psi_wind_ = 0;                   // azimuth of the downstream direction in O
+  Eigen::Index cos12_ = -1, sin12_ = -1;  // indices of the (1, 2) states, -1 if none
+  double lambda_mean_ = -1;               // lambda0 through a one-revolution lag (skew, mass flow)
 };
 
 }  // namespace heliflex::rotor

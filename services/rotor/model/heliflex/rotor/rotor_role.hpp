@@ -8,6 +8,7 @@
 // hover and would move the marched blades with it.
 #pragma once
 
+#include <limits>
 #include <memory>
 #include <optional>
 #include <string>
@@ -16,6 +17,7 @@
 #include "heliflex/models.hpp"
 #include "heliflex/rotor/peters_he.hpp"
 #include "heliflex/rotor/uniform_inflow.hpp"
+#include "heliflex/rotor/wake_curvature.hpp"
 
 namespace heliflex::rotor {
 
@@ -50,6 +52,10 @@ struct RotorFidelity {
   // Induced flow: uniform (the Pitt-Peters (0,1) state) when inflow_harmonics < 0, else
   // Peters-He with this highest harmonic and highest radial power (peters_he.hpp).
   int inflow_harmonics = -1, inflow_radial_power = -1;
+  // Wake curvature on either inflow model (wake_curvature.hpp: a reconstruction, not the
+  // paper's Ref. 26), with K_R fixed or, when NaN, scheduled on the equivalent airspeed.
+  bool wake_curvature = false;
+  double wake_curvature_kr = std::numeric_limits<double>::quiet_NaN();
 };
 
 // Reads the aircraft file's `rotor` section (paths relative to the aircraft file).
@@ -66,6 +72,8 @@ class RotorRole final : public heliflex::RotorModel {
             double t, double dt, heliflex::RotorOutput& out) override;
   heliflex::RotorOutput make_output() const override;
   void set_time_offset(double offset_s) override { time_offset_ = offset_s; }
+  // The wake curvature when the fidelity asks for it, else nullptr (tests, diagnostics).
+  const WakeCurvature* wake_curvature() const { return curvature_ ? &*curvature_ : nullptr; }
 
  private:
   RotorInstallation inst_;
@@ -77,6 +85,7 @@ class RotorRole final : public heliflex::RotorModel {
   std::optional<UnsteadyAerodynamics> unsteady_;
   UniformInflow inflow_;
   std::optional<PetersHeInflow> peters_he_;
+  std::optional<WakeCurvature> curvature_;
   RotorOutputs out_;
   double time_offset_ = 0;  // s, internal clock minus the run's
 };

@@ -9,6 +9,7 @@
 #pragma once
 
 #include "heliflex/rotor/blade_element.hpp"
+#include "heliflex/rotor/wake_curvature.hpp"
 
 namespace heliflex::rotor {
 
@@ -20,10 +21,14 @@ class UniformInflow final : public InducedVelocity {
   // thrust (N, along +z_O) of the step.
   void advance(const Vec3& hub_velocity_o, double thrust_n, double dt);
   double lambda0() const { return lambda0_; }
+  // For the wake curvature: [lambda0, 0, 0], the skew of the last step (quasi-steady, chi =
+  // atan2(mu, lambda0 + mu_z)) and its downstream direction (held below mu = 0.01).
+  FirstHarmonicInflow first_harmonic() const;
   double thrust_coefficient(double thrust_n) const;
 
  private:
   double radius_, omega_, rho_, tip_speed_, lambda0_;
+  double skew_x_ = 0, wind_azimuth_ = 0;
 };
 
 }  // namespace heliflex::rotor
