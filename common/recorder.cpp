@@ -59,8 +59,36 @@ constexpr const char* kControlsHeader =
     "step,t[s],theta0[rad],theta1s[rad],theta1c[rad],theta0tr[rad],aux0[N],aux1[N],aux2[N],"
     "aux3[N]";
 
-CsvRecorder::CsvRecorder(const std::string& dir)
+void parse_record_rate(const std::string& spec, const std::string& option, RecordRates& r) {
+  const std::string allowed =
+      "TOPIC=every:N, TOPIC one of controls, airframe_state, rotor_loads, rotor_state, "
+      "blade_loads, N in [1, 1000000]";
+  const auto eq = spec.find('=');
+  const std::string topic = spec.substr(0, eq);
+  long long* rate = topic == "controls"         ? &r.controls
+                    : topic == "airframe_state" ? &r.airframe_state
+                    : topic == "rotor_loads"    ? &r.rotor_loads
+                    : topic == "rotor_state"    ? &r.rotor_state
+                    : topic == "blade_loads"    ? &r.blade_loads
+                                                : nullptr;
+  const std::string value = eq == std::string::npos ? "" : spec.substr(eq + 1);
+  long long n = 0;
+  std::size_t used = 0;
+  if (rate && value.rfind("every:", 0) == 0) {
+    try {
+      n = std::stoll(value.substr(6), &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+  }
+  if (!rate || used == 0 || used != value.size() - 6 || n < 1 || n > 1000000)
+    throw ConfigError("(command line)", option, "'" + spec + "' is not allowed; " + allowed);
+  *rate = n;
+}
+
+CsvRecorder::CsvRecorder(const std::string& dir, const RecordRates& rates)
     : dir_(dir),
+      rates_(rates),
       controls_(in_dir(dir, "controls.csv")),
       airframe_(in_dir(dir, "airframe_state.csv")),
       loads_(in_dir(dir, "rotor_loads.csv")),
@@ -80,6 +108,7 @@ CsvRecorder::CsvRecorder(const std::string& dir)
 }
 
 void CsvRecorder::controls(const ControlSample& c) {
+  if (c.step % rates_.controls != 0) return;
   start(line_, c.step, c.t);
   put(line_, c.theta0);
   put(line_, c.theta1s);
@@ -90,6 +119,7 @@ void CsvRecorder::controls(const ControlSample& c) {
 }
 
 void CsvRecorder::airframe(const AirframeSample& a) {
+  if (a.step % rates_.airframe_state != 0) return;
   start(line_, a.step, a.t);
   put(line_, a.position);
   put(line_, a.velocity);
@@ -102,6 +132,7 @@ void CsvRecorder::airframe(const AirframeSample& a) {
 }
 
 void CsvRecorder::rotor_loads(const RotorLoadsSample& l) {
+  if (l.step % rates_.rotor_loads != 0) return;
   start(line_, l.step, l.t);
   put(line_, l.force_fus);
   put(line_, l.moment_fus);
@@ -114,6 +145,7 @@ void CsvRecorder::rotor_loads(const RotorLoadsSample& l) {
 }
 
 void CsvRecorder::rotor_state(const RotorStateSample& s) {
+  if (s.step % rates_.rotor_state != 0) return;
   if (!rotor_state_.header_written()) {
     std::string h =
         "step,t[s],azimuth[rad],omega[rad/s],beta0[rad],beta1c[rad],beta1s[rad],zeta0[rad],"
@@ -135,6 +167,7 @@ void CsvRecorder::rotor_state(const RotorStateSample& s) {
 }
 
 void CsvRecorder::blade_loads(const BladeLoadsSample& b) {
+  if (b.step % rates_.blade_loads != 0) return;
   if (!blade_loads_.header_written()) {
     std::string h = "step,t[s],blade,azimuth[rad]";
     for (std::size_t i = 0; i < b.stations.size(); ++i) {

@@ -4,7 +4,7 @@
 # and the recorded topics. Last line of output: the run folder.
 #
 #   deploy/run.sh [SCENARIO] [--domain N] [--profile FILE.xml] [--pin] [--realtime] [--secure [DIR]]
-#                 [--pilot SCRIPT.csv | --pilot stick[:DEVICE]]
+#                 [--pilot SCRIPT.csv | --pilot stick[:DEVICE]] [--record TOPIC=every:N ...]
 #
 # --secure: DDS Security on (authentication, access control, encryption; deploy/README.md "Security")
 # with the identities in DIR (default deploy/security/generated, made by
@@ -17,6 +17,8 @@
 # playing a stick script (CSV, deploy/README.md "Live controls"), or reading a joystick (DEVICE: its index
 # or part of its name, default 0); stopped when the run ends. Without it, start heliflex-stick
 # yourself on the same domain.
+# --record TOPIC=every:N: the monitor records only every N-th step of that topic (repeatable;
+# heliflex-monitor --record, deploy/README.md "Run folder").
 # Environment: HELIFLEX_DOMAIN_ID (default 0); HELIFLEX_NO_BUILD=1 skips the build step.
 # Ctrl-C stops every process cleanly.
 set -euo pipefail
@@ -28,6 +30,7 @@ pin=0
 realtime=0
 secure_dir=""
 pilot=""
+record_args=()
 while [ $# -gt 0 ]; do
   case "$1" in
     --domain) domain="$2"; shift 2 ;;
@@ -35,11 +38,12 @@ while [ $# -gt 0 ]; do
     --pin) pin=1; shift ;;
     --realtime) realtime=1; shift ;;
     --pilot) pilot="$2"; shift 2 ;;
+    --record) record_args+=(--record "$2"); shift 2 ;;
     --secure)
       secure_dir="$root/deploy/security/generated"
       if [ $# -ge 2 ] && [ -d "$2" ]; then secure_dir="$(cd "$2" && pwd)"; shift; fi
       shift ;;
-    -h|--help) sed -n '2,24p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,23p' "$0"; exit 0 ;;
     *) scenario="$1"; shift ;;
   esac
 done
@@ -124,7 +128,7 @@ start_run() {
     pids+=($!)
     space
   done
-  $(cpu 1) "$bin/heliflex-monitor" "${common[@]}" --out "$out" --wait-s 60 >"$out/logs/monitor.log" 2>&1 &
+  $(cpu 1) "$bin/heliflex-monitor" "${common[@]}" --out "$out" --wait-s 60 "${record_args[@]}" >"$out/logs/monitor.log" 2>&1 &
   pids+=($!)
   space
   stick=""

@@ -37,9 +37,20 @@ class CsvFile {
   bool header_written_ = false;
 };
 
+// Which steps of each recorded topic are written: a step k is written when k % every == 0 (so
+// that every recorder of a run, in process or distributed, keeps the same rows). The blade
+// loads of a kept step are written for every blade. Default: every step of every topic.
+struct RecordRates {
+  long long controls = 1, airframe_state = 1, rotor_loads = 1, rotor_state = 1, blade_loads = 1;
+  bool operator==(const RecordRates&) const = default;
+};
+// Applies one "TOPIC=every:N" (TOPIC one of controls, airframe_state, rotor_loads, rotor_state,
+// blade_loads; N 1 to 1000000) to `rates`; ConfigError naming `option` and the allowed values.
+void parse_record_rate(const std::string& spec, const std::string& option, RecordRates& rates);
+
 class CsvRecorder {
  public:
-  explicit CsvRecorder(const std::string& dir);
+  explicit CsvRecorder(const std::string& dir, const RecordRates& rates = {});
   void controls(const ControlSample& c);
   void airframe(const AirframeSample& a);
   void rotor_loads(const RotorLoadsSample& l);
@@ -54,6 +65,7 @@ class CsvRecorder {
 
  private:
   std::string dir_;
+  RecordRates rates_;
   CsvFile controls_, airframe_, loads_, rotor_state_, blade_loads_, status_;
   std::string line_;  // reused buffer
   std::chrono::steady_clock::time_point last_flush_;

@@ -42,8 +42,9 @@ DdsOptions observer_dds(DdsOptions o) {
 class Monitor {
  public:
   Monitor(const CommonCli& cli, std::string name, std::string out_dir, double wait_s,
-          bool best_effort)
-      : name_(std::move(name)),
+          bool best_effort, const RecordRates& rates)
+      : rates_(rates),
+        name_(std::move(name)),
         out_dir_(std::move(out_dir)),
         out_given_(!out_dir_.empty()),
         wait_s_(wait_s),
@@ -220,7 +221,7 @@ class Monitor {
         return false;
       }
     }
-    rec_.emplace(out_dir_);
+    rec_.emplace(out_dir_, rates_);
     std::ofstream(std::filesystem::path(out_dir_) / "scenario.yaml") << config_.scenario_yaml();
     try {
       liveliness_s_ =
@@ -459,6 +460,7 @@ class Monitor {
         << summary_->wall_s() << "\n";
   }
 
+  RecordRates rates_;
   std::string name_;
   std::string out_dir_;
   bool out_given_;  // --out given: a folder taken by another monitor is an error
@@ -538,6 +540,11 @@ int main(int argc, char** argv) {
   app.add_flag("--best-effort", best_effort,
                "BEST_EFFORT readers for the lockstep data: costs the writers nothing, may lose "
                "samples under load (default RELIABLE: complete recording)");
+  std::vector<std::string> record;
+  app.add_option("--record", record,
+                 "TOPIC=every:N: record only every N-th step of a topic (controls, "
+                 "airframe_state, rotor_loads, rotor_state, blade_loads); repeatable, default "
+                 "every step");
   app.add_option("--wait-s", wait_s, "how long to wait for a run to appear (s)")
       ->capture_default_str()
       ->check(CLI::Range(0.1, 86400.0));
@@ -554,9 +561,11 @@ int main(int argc, char** argv) {
     if (!valid_run_name(name))
       throw ConfigError("(command line)", "--name",
                         "'" + name + "' is not allowed: 1 to 64 characters of A-Z a-z 0-9 - _ . :");
+    RecordRates rates;
+    for (const std::string& spec : record) parse_record_rate(spec, "--record", rates);
     int rc = exit_code::kInternal;
     {
-      Monitor m(cli, name, out_dir, wait_s, best_effort);
+      Monitor m(cli, name, out_dir, wait_s, best_effort, rates);
       rc = m.run();
       arm_exit_watchdog(rc);  // the recording is flushed; DDS teardown must not hold it
     }

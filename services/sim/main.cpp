@@ -84,6 +84,11 @@ int main(int argc, char** argv) {
   app.add_option("--trim-sweep", sweep,
                  "FROM:TO:STEP (kt): trim the scenario's aircraft at each speed, write "
                  "trim_sweep.csv to --out and no time run");
+  std::vector<std::string> record;
+  app.add_option("--record", record,
+                 "TOPIC=every:N: record only every N-th step of a topic (controls, "
+                 "airframe_state, rotor_loads, rotor_state, blade_loads); repeatable, default "
+                 "every step");
   try {
     app.parse(argc, argv);
     if (scenario_file.empty() && replay_dir.empty())
@@ -102,6 +107,8 @@ int main(int argc, char** argv) {
   r.scenario = scenario_file;
   r.run_id = "in-process";
   try {
+    RecordRates rates;
+    for (const std::string& spec : record) parse_record_rate(spec, "--record", rates);
     Scenario s = load_scenario_file(scenario_file);
     if (!replay_dir.empty())
       s = replay_scenario(s, (std::filesystem::path(replay_dir) / "controls.csv").string());
@@ -135,7 +142,7 @@ int main(int argc, char** argv) {
     r.scenario = s.name;
     std::filesystem::create_directories(out_dir);
     std::ofstream(std::filesystem::path(out_dir) / "scenario.yaml") << s.yaml_text;
-    CsvRecorder rec(out_dir);
+    CsvRecorder rec(out_dir, rates);
     const HarnessResult h =
         trim ? fly_from_trim(*trimmed, s, *trim, &rec) : run_in_process(s, &rec);
     r.steps = h.steps;

@@ -195,6 +195,50 @@ TEST_F(Lockstep, Bo105DistributedEqualsInProcess) {
   }
 }
 
+// --record TOPIC=every:N: the monitor and heliflex-sim keep the same rows (steps k with
+// k % N == 0, every blade of a kept step), byte for byte; a bad spec exits 2 naming --record.
+TEST_F(Lockstep, RecordingRatesAreTheSameInProcessAndDistributed) {
+  init(203);
+  const auto sc = write_scenario("bo105.yaml",
+                                 "system: bo105\naircraft: bo105.yaml\n"
+                                 "flight: {speed_kt: 0, altitude_m: 100}\n"
+                                 "fidelity: {modes_per_dof: 2, elements: 10, modal_damping: 0.02}\n"
+                                 "run: {dt_s: 0.002, duration_s: 0.4}\n"
+                                 "controls: {trim: {theta0_deg: 7.5, theta0tr_deg: 8}}\n");
+  const std::vector<std::string> rates{"--record", "rotor_state=every:10", "--record",
+                                       "blade_loads=every:4"};
+  FullRun r = start_all(sc, dir_ / "run", true, {{"monitor", rates}});
+  expect_all_exit(r, 0);
+  std::vector<std::string> sim_args{"--scenario", sc.string(), "--out", (dir_ / "sim").string()};
+  sim_args.insert(sim_args.end(), rates.begin(), rates.end());
+  Process sim(bin("heliflex-sim"), sim_args, (dir_ / "sim.log").string());
+  ASSERT_TRUE(sim.wait_for(kProcessDeadline));
+  ASSERT_EQ(*sim.exit_code(), 0);
+  EXPECT_EQ(count_lines(dir_ / "sim" / "rotor_state.csv"), 1u + 20u);   // steps 0, 10, .., 190
+  EXPECT_EQ(count_lines(dir_ / "sim" / "blade_loads.csv"), 1u + 200u);  // 50 steps, 4 blades
+  EXPECT_EQ(count_lines(dir_ / "sim" / "controls.csv"), 1u + 200u);     // every step
+  for (const char* f : kRecordedTopics)
+    EXPECT_EQ(read_file(dir_ / "run" / f), read_file(dir_ / "sim" / f)) << f;
+  for (const char* bad : {"rotor_state=every:0", "blades=every:2", "controls=2", "controls"}) {
+    Process b(bin("heliflex-sim"),
+              {"--scenario", sc.string(), "--out", (dir_ / "bad").string(), "--record", bad},
+              (dir_ / "bad.log").string());
+    ASSERT_TRUE(b.wait_for(kProcessDeadline));
+    EXPECT_EQ(*b.exit_code(), 2) << bad;
+    EXPECT_NE(read_file(dir_ / "bad.log")
+                  .find("--record: '" + std::string(bad) + "' is not allowed; TOPIC=every:N"),
+              std::string::npos)
+        << read_file(dir_ / "bad.log");
+  }
+  auto m = start("monitor", {"--out", (dir_ / "m").string(), "--record", "rotor_loads=every:x"},
+                 "bad-monitor");
+  ASSERT_TRUE(m->wait_for(kProcessDeadline));
+  EXPECT_EQ(*m->exit_code(), 2);
+  EXPECT_NE(log("bad-monitor").find("--record: 'rotor_loads=every:x' is not allowed"),
+            std::string::npos)
+      << log("bad-monitor");
+}
+
 // Any of the stepped services killed mid-run: the supervisor ends the run naming it, every
 // other process exits by itself, and the monitor's recording so far is on disk.
 class KilledService : public Lockstep, public ::testing::WithParamInterface<const char*> {};
