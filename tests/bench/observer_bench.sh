@@ -8,8 +8,11 @@
 #   stopped    heliflex-monitor, SIGSTOPped once it has recorded 200 steps
 #   killed     heliflex-monitor, SIGKILLed once it has recorded 200 steps
 #   cyclone    heliflex-cyclone-reader (Cyclone DDS, reliable, KEEP_LAST 1, takes)
+#   fastdds-never  heliflex-qos-reader (Fast DDS over UDP, reliable, KEEP_ALL, never takes)
+#   cyclone-never  heliflex-cyclone-reader (reliable, KEEP_ALL, never takes)
 #
 #   tests/bench/observer_bench.sh [--runs N] [--duration D] [--bin DIR] [--domain D]
+# HELIFLEX_OBSERVER_CONDITIONS="none stopped ..." runs only those conditions.
 set -euo pipefail
 root="$(cd "$(dirname "$0")/../.." && pwd)"
 bin="$root/build/bin"
@@ -25,8 +28,8 @@ while [ $# -gt 0 ]; do
     *) echo "observer_bench.sh: unknown argument '$1' (see the header of $0)" >&2; exit 2 ;;
   esac
 done
-conditions="none reliable besteffort stopped killed cyclone"
-[ -x "$bin/heliflex-cyclone-reader" ] || conditions="none reliable besteffort stopped killed"
+conditions="${HELIFLEX_OBSERVER_CONDITIONS:-none reliable besteffort stopped killed fastdds-never cyclone cyclone-never}"
+[ -x "$bin/heliflex-cyclone-reader" ] || conditions="none reliable besteffort stopped killed fastdds-never"
 work="$(mktemp -d /tmp/heliflex-observer-bench.XXXXXX)"
 pids=()
 cleanup() {
@@ -60,6 +63,8 @@ one_run() {  # one_run CONDITION OUT -> prints the CTR
     reliable|stopped|killed) "$bin/heliflex-monitor" --domain "$d" --out "$out/rec" >"$out/monitor.log" 2>&1 & obs=$! ;;
     besteffort) "$bin/heliflex-monitor" --domain "$d" --best-effort --out "$out/rec" >"$out/monitor.log" 2>&1 & obs=$! ;;
     cyclone) CYCLONEDDS_URI="file://$work/cyclone.xml" "$bin/heliflex-cyclone-reader" "$d" reliable volatile 1 take $((duration + 10)) >"$out/cyclone.log" 2>&1 & obs=$! ;;
+    cyclone-never) CYCLONEDDS_URI="file://$work/cyclone.xml" "$bin/heliflex-cyclone-reader" "$d" reliable volatile 0 never $((duration + 10)) >"$out/cyclone.log" 2>&1 & obs=$! ;;
+    fastdds-never) "$bin/heliflex-qos-reader" --domain "$d" --reliability reliable --history 0 --take false --listen-s $((duration + 10)) >"$out/qos.log" 2>&1 & obs=$! ;;
   esac
   if [ -n "$obs" ]; then pids+=("$obs"); fi
   sleep 1
@@ -94,8 +99,8 @@ for r in $(seq 1 "$runs"); do
 done
 base=$(echo ${ctr[none]} | tr ' ' '\n' | sort -g | awk '{a[NR]=$1} END {print a[int((NR+1)/2)]}')
 printf "observer cost, two-mass %s s as fast as possible, %d interleaved runs (%s, %s)\n" "$duration" "$runs" "$(date -u +%F)" "$(hostname)"
-printf "%-11s %-28s %-8s %s\n" condition "CTR per run" median "vs none"
+printf "%-14s %-28s %-8s %s\n" condition "CTR per run" median "vs none"
 for c in $conditions; do
   med=$(echo ${ctr[$c]} | tr ' ' '\n' | sort -g | awk '{a[NR]=$1} END {print a[int((NR+1)/2)]}')
-  printf "%-11s %-28s %-8.4f %+.1f %%\n" "$c" "$(for v in ${ctr[$c]}; do printf '%.4f ' "$v"; done)" "$med" "$(python3 -c "print(100*($med/$base-1))")"
+  printf "%-14s %-28s %-8.4f %+.1f %%\n" "$c" "$(for v in ${ctr[$c]}; do printf '%.4f ' "$v"; done)" "$med" "$(python3 -c "print(100*($med/$base-1))")"
 done
