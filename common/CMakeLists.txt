@@ -1,14 +1,21 @@
 # heliflex_core: pure model-side code (no DDS): config, models, harness, recording, reports.
 add_library(heliflex_core
-  yaml_fields.cpp scenario.cpp control_schedule.cpp two_mass.cpp recorder.cpp report.cpp
+  yaml_fields.cpp scenario.cpp control_schedule.cpp two_mass.cpp recorder.cpp recorder_hdf5.cpp
+  report.cpp
   atmosphere.cpp build_id.cpp schema.cpp config_schemas.cpp
   data_dir.cpp shm_files.cpp gnuplot.cpp)
 target_include_directories(heliflex_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_include_directories(heliflex_core PRIVATE ${CMAKE_BINARY_DIR}/generated/build_id)
 add_dependencies(heliflex_core heliflex_build_id)
+# HDF5 (Debian libhdf5-dev, found by pkg-config: CMake's FindHDF5 needs the C language) for the
+# recorder's HDF5 format: a private dependency, by its library paths, so that an installed
+# heliflex needs no HDF5 CMake package.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(HELIFLEX_HDF5 REQUIRED hdf5)
+target_include_directories(heliflex_core PRIVATE ${HELIFLEX_HDF5_INCLUDE_DIRS})
 target_link_libraries(heliflex_core PUBLIC yaml-cpp spdlog::spdlog nlohmann_json::nlohmann_json Eigen3::Eigen
-  PRIVATE ${CMAKE_DL_LIBS})
+  PRIVATE ${CMAKE_DL_LIBS} ${HELIFLEX_HDF5_LINK_LIBRARIES})
 set_target_properties(heliflex_core PROPERTIES EXPORT_NAME core)
 target_compile_options(heliflex_core PRIVATE ${HELIFLEX_WARNINGS})
 

@@ -10,6 +10,7 @@
 #include <stdexcept>
 
 #include "heliflex/errors.hpp"
+#include "recorder_hdf5.hpp"
 
 namespace heliflex {
 
@@ -38,20 +39,21 @@ void append_csv(std::string& line, double v) {
 }
 
 namespace {
-std::string in_dir(const std::string& dir, const char* name) {
+std::string in_dir(const std::string& dir, const std::string& name) {
   std::filesystem::create_directories(dir);
   return (std::filesystem::path(dir) / name).string();
 }
-void put(std::string& s, double x) {
-  append_csv(s, x);
+template <class Values>
+void put(std::vector<double>& row, const Values& values) {
+  row.insert(row.end(), std::begin(values), std::end(values));
 }
-template <std::size_t N>
-void put(std::string& s, const std::array<double, N>& a) {
-  append_csv_all(s, a);
+void put(std::vector<double>& row, double x) {
+  row.push_back(x);
 }
-void start(std::string& s, std::int64_t step, double t) {
-  s.clear();
-  fmt::format_to(std::back_inserter(s), "{},{:.17g}", step, t);
+void start(std::vector<double>& row, std::int64_t step, double t) {
+  row.clear();
+  row.push_back(static_cast<double>(step));
+  row.push_back(t);
 }
 }  // namespace
 
@@ -86,14 +88,64 @@ void parse_record_rate(const std::string& spec, const std::string& option, Recor
   *rate = n;
 }
 
-CsvRecorder::CsvRecorder(const std::string& dir, const RecordRates& rates)
+RecordFormat parse_record_format(const std::string& text, const std::string& option) {
+  if (text == "csv") return RecordFormat::kCsv;
+  if (text == "hdf5") return RecordFormat::kHdf5;
+  throw ConfigError("(command line)", option, "'" + text + "' is not allowed; one of: csv, hdf5");
+}
+
+void format_csv_row(const std::vector<double>& v, const std::vector<std::size_t>& integer_columns,
+                    std::string& line) {
+  line.clear();
+  std::size_t next_int = 0;
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    if (i > 0) line.push_back(',');
+    if (next_int < integer_columns.size() && integer_columns[next_int] == i) {
+      fmt::format_to(std::back_inserter(line), "{}", static_cast<long long>(v[i]));
+      ++next_int;
+    } else {
+      fmt::format_to(std::back_inserter(line), "{:.17g}", v[i]);
+    }
+  }
+}
+
+TopicFile::TopicFile(RecordFormat format, const std::string& dir, const std::string& name,
+                     Hdf5Recording* h5)
+    : h5_(format == RecordFormat::kHdf5 ? h5 : nullptr), name_(name) {
+  if (!h5_) csv_ = std::make_unique<CsvFile>(in_dir(dir, name + ".csv"));
+}
+
+void TopicFile::header(const std::string& columns, std::vector<std::size_t> integer_columns) {
+  integer_columns_ = std::move(integer_columns);
+  if (csv_)
+    csv_->header(columns);
+  else
+    dataset_ = hdf5_create_dataset(*h5_, name_, columns, integer_columns_);
+  header_written_ = true;
+}
+
+void TopicFile::row(const std::vector<double>& values) {
+  if (csv_) {
+    format_csv_row(values, integer_columns_, line_);
+    csv_->row(line_);
+  } else {
+    hdf5_append_row(*h5_, dataset_, values);
+  }
+}
+
+void TopicFile::flush() {
+  if (csv_) csv_->flush();
+}
+
+Recorder::Recorder(const std::string& dir, const RecordRates& rates, RecordFormat format)
     : dir_(dir),
       rates_(rates),
-      controls_(in_dir(dir, "controls.csv")),
-      airframe_(in_dir(dir, "airframe_state.csv")),
-      loads_(in_dir(dir, "rotor_loads.csv")),
-      rotor_state_(in_dir(dir, "rotor_state.csv")),
-      blade_loads_(in_dir(dir, "blade_loads.csv")),
+      h5_(format == RecordFormat::kHdf5 ? hdf5_open(in_dir(dir, "recording.h5")) : nullptr),
+      controls_(format, dir, "controls", h5_.get()),
+      airframe_(format, dir, "airframe_state", h5_.get()),
+      loads_(format, dir, "rotor_loads", h5_.get()),
+      rotor_state_(format, dir, "rotor_state", h5_.get()),
+      blade_loads_(format, dir, "blade_loads", h5_.get()),
       status_(in_dir(dir, "service_status.csv")),
       last_flush_(std::chrono::steady_clock::now()) {
   controls_.header(kControlsHeader);
@@ -107,44 +159,48 @@ CsvRecorder::CsvRecorder(const std::string& dir, const RecordRates& rates)
   status_.header("service,instance,state,step,t[s],heartbeat,message");
 }
 
-void CsvRecorder::controls(const ControlSample& c) {
+Recorder::~Recorder() {
+  flush();
+}
+
+void Recorder::controls(const ControlSample& c) {
   if (c.step % rates_.controls != 0) return;
-  start(line_, c.step, c.t);
-  put(line_, c.theta0);
-  put(line_, c.theta1s);
-  put(line_, c.theta1c);
-  put(line_, c.theta0tr);
-  put(line_, c.aux);
-  controls_.row(line_);
+  start(row_, c.step, c.t);
+  put(row_, c.theta0);
+  put(row_, c.theta1s);
+  put(row_, c.theta1c);
+  put(row_, c.theta0tr);
+  put(row_, c.aux);
+  controls_.row(row_);
 }
 
-void CsvRecorder::airframe(const AirframeSample& a) {
+void Recorder::airframe(const AirframeSample& a) {
   if (a.step % rates_.airframe_state != 0) return;
-  start(line_, a.step, a.t);
-  put(line_, a.position);
-  put(line_, a.velocity);
-  put(line_, a.rates);
-  put(line_, a.quaternion);
-  put(line_, a.euler);
-  put(line_, a.velocity_dot);
-  put(line_, a.rates_dot);
-  airframe_.row(line_);
+  start(row_, a.step, a.t);
+  put(row_, a.position);
+  put(row_, a.velocity);
+  put(row_, a.rates);
+  put(row_, a.quaternion);
+  put(row_, a.euler);
+  put(row_, a.velocity_dot);
+  put(row_, a.rates_dot);
+  airframe_.row(row_);
 }
 
-void CsvRecorder::rotor_loads(const RotorLoadsSample& l) {
+void Recorder::rotor_loads(const RotorLoadsSample& l) {
   if (l.step % rates_.rotor_loads != 0) return;
-  start(line_, l.step, l.t);
-  put(line_, l.force_fus);
-  put(line_, l.moment_fus);
-  put(line_, l.force_hub_o);
-  put(line_, l.moment_hub_o);
-  put(line_, l.thrust);
-  put(line_, l.torque);
-  put(line_, l.power);
-  loads_.row(line_);
+  start(row_, l.step, l.t);
+  put(row_, l.force_fus);
+  put(row_, l.moment_fus);
+  put(row_, l.force_hub_o);
+  put(row_, l.moment_hub_o);
+  put(row_, l.thrust);
+  put(row_, l.torque);
+  put(row_, l.power);
+  loads_.row(row_);
 }
 
-void CsvRecorder::rotor_state(const RotorStateSample& s) {
+void Recorder::rotor_state(const RotorStateSample& s) {
   if (s.step % rates_.rotor_state != 0) return;
   if (!rotor_state_.header_written()) {
     std::string h =
@@ -154,42 +210,42 @@ void CsvRecorder::rotor_state(const RotorStateSample& s) {
     for (std::size_t i = 0; i < s.modal_states.size(); ++i) h += fmt::format(",modal_{}", i);
     rotor_state_.header(h);
   }
-  start(line_, s.step, s.t);
-  put(line_, s.azimuth);
-  put(line_, s.omega);
-  put(line_, s.multiblade);
-  put(line_, s.torsion_mbc);
-  put(line_, s.thrust_coefficient);
-  put(line_, s.power);
-  for (double x : s.inflow_states) put(line_, x);
-  for (double x : s.modal_states) put(line_, x);
-  rotor_state_.row(line_);
+  start(row_, s.step, s.t);
+  put(row_, s.azimuth);
+  put(row_, s.omega);
+  put(row_, s.multiblade);
+  put(row_, s.torsion_mbc);
+  put(row_, s.thrust_coefficient);
+  put(row_, s.power);
+  put(row_, s.inflow_states);
+  put(row_, s.modal_states);
+  rotor_state_.row(row_);
 }
 
-void CsvRecorder::blade_loads(const BladeLoadsSample& b) {
+void Recorder::blade_loads(const BladeLoadsSample& b) {
   if (b.step % rates_.blade_loads != 0) return;
   if (!blade_loads_.header_written()) {
     std::string h = "step,t[s],blade,azimuth[rad]";
     for (std::size_t i = 0; i < b.stations.size(); ++i) {
       h += fmt::format(",r{0}[r/R],flap{0}[Nm],lag{0}[Nm],torsion{0}[Nm]", i);
     }
-    blade_loads_.header(h);
+    blade_loads_.header(h, {0, 2});
   }
-  start(line_, b.step, b.t);
-  fmt::format_to(std::back_inserter(line_), ",{}", b.blade);
-  put(line_, b.azimuth);
+  start(row_, b.step, b.t);
+  put(row_, static_cast<double>(b.blade));
+  put(row_, b.azimuth);
   for (std::size_t i = 0; i < b.stations.size(); ++i) {
-    put(line_, b.stations[i]);
-    put(line_, b.flap_moment[i]);
-    put(line_, b.lag_moment[i]);
-    put(line_, b.torsion_moment[i]);
+    put(row_, b.stations[i]);
+    put(row_, b.flap_moment[i]);
+    put(row_, b.lag_moment[i]);
+    put(row_, b.torsion_moment[i]);
   }
-  blade_loads_.row(line_);
+  blade_loads_.row(row_);
 }
 
-void CsvRecorder::status(const std::string& service, const std::string& instance,
-                         const std::string& state, long long step, double t,
-                         unsigned long long heartbeat, const std::string& message) {
+void Recorder::status(const std::string& service, const std::string& instance,
+                      const std::string& state, long long step, double t,
+                      unsigned long long heartbeat, const std::string& message) {
   std::string msg = message;
   for (char& ch : msg)
     if (ch == ',' || ch == '\n') ch = ';';
@@ -197,12 +253,13 @@ void CsvRecorder::status(const std::string& service, const std::string& instance
       fmt::format("{},{},{},{},{:.17g},{},{}", service, instance, state, step, t, heartbeat, msg));
 }
 
-void CsvRecorder::flush() {
+void Recorder::flush() {
   controls_.flush();
   airframe_.flush();
   loads_.flush();
   rotor_state_.flush();
   blade_loads_.flush();
+  if (h5_) hdf5_flush(*h5_);
   status_.flush();
   last_flush_ = std::chrono::steady_clock::now();
 }
@@ -257,7 +314,7 @@ std::vector<ControlSample> read_controls_csv(const std::string& file) {
   return rows;
 }
 
-void CsvRecorder::maybe_flush() {
+void Recorder::maybe_flush() {
   if (std::chrono::steady_clock::now() - last_flush_ > std::chrono::milliseconds(200)) flush();
 }
 

@@ -6,6 +6,8 @@
 #   With --compare OTHER_RUN_FOLDER also rates_compare.png: the body rates of both runs, the
 #   other dashed (for example the same scenario with and without wake curvature).
 #   deploy/plot.sh RUN_FOLDER [--compare OTHER_RUN_FOLDER]
+# A folder recorded with --format hdf5 is first converted to CSV beside recording.h5
+# (heliflex-report --to-csv).
 set -euo pipefail
 usage="usage: deploy/plot.sh RUN_FOLDER [--compare OTHER_RUN_FOLDER]"
 dir="${1:?$usage}"
@@ -13,6 +15,13 @@ other=""
 if [ $# -gt 1 ]; then
   [ "$2" = "--compare" ] && [ $# -eq 3 ] || { echo "deploy/plot.sh: $usage" >&2; exit 2; }
   other="$3"
+fi
+# An HDF5 recording (--format hdf5) is converted to the CSV files beside it first.
+if [ ! -f "$dir/rotor_loads.csv" ] && [ -f "$dir/recording.h5" ]; then
+  report="$(cd "$(dirname "$0")/.." && pwd)/build/bin/heliflex-report"
+  [ -x "$report" ] || report="$(command -v heliflex-report || true)"
+  [ -n "$report" ] || { echo "deploy/plot.sh: heliflex-report not found (to convert $dir/recording.h5)" >&2; exit 2; }
+  "$report" "$dir" --to-csv "$dir" || exit 2
 fi
 [ -f "$dir/rotor_loads.csv" ] || { echo "deploy/plot.sh: $dir has no rotor_loads.csv (not a run folder)" >&2; exit 2; }
 if [ -n "$other" ]; then

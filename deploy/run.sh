@@ -5,6 +5,7 @@
 #
 #   deploy/run.sh [SCENARIO] [--domain N] [--profile FILE.xml] [--pin] [--realtime] [--secure [DIR]]
 #                 [--pilot SCRIPT.csv | --pilot stick[:DEVICE]] [--record TOPIC=every:N ...]
+#                 [--format csv|hdf5]
 #
 # --secure: DDS Security on (authentication, access control, encryption; deploy/README.md "Security")
 # with the identities in DIR (default deploy/security/generated, made by
@@ -18,7 +19,8 @@
 # or part of its name, default 0); stopped when the run ends. Without it, start heliflex-stick
 # yourself on the same domain.
 # --record TOPIC=every:N: the monitor records only every N-th step of that topic (repeatable;
-# heliflex-monitor --record, deploy/README.md "Run folder").
+# heliflex-monitor --record, deploy/README.md "Run folder"). --format hdf5: the monitor records
+# to recording.h5 instead of a CSV file per topic.
 # Environment: HELIFLEX_DOMAIN_ID (default 0); HELIFLEX_NO_BUILD=1 skips the build step.
 # Ctrl-C stops every process cleanly.
 set -euo pipefail
@@ -39,11 +41,12 @@ while [ $# -gt 0 ]; do
     --realtime) realtime=1; shift ;;
     --pilot) pilot="$2"; shift 2 ;;
     --record) record_args+=(--record "$2"); shift 2 ;;
+    --format) record_args+=(--format "$2"); shift 2 ;;
     --secure)
       secure_dir="$root/deploy/security/generated"
       if [ $# -ge 2 ] && [ -d "$2" ]; then secure_dir="$(cd "$2" && pwd)"; shift; fi
       shift ;;
-    -h|--help) sed -n '2,23p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,25p' "$0"; exit 0 ;;
     *) scenario="$1"; shift ;;
   esac
 done

@@ -7,6 +7,7 @@ PACKAGES=(
   libeigen3-dev libspdlog-dev libfmt-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   gnuplot-nox iproute2 procps
+  libhdf5-dev hdf5-tools
   openssl libssl-dev
   cyclonedds-dev cyclonedds-tools
   clang libclang-rt-14-dev

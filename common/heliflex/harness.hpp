@@ -16,9 +16,9 @@ struct HarnessResult {
 };
 
 // Records every sample to `rec` if it is not null.
-HarnessResult run_in_process(const Scenario& s, CsvRecorder* rec);
+HarnessResult run_in_process(const Scenario& s, Recorder* rec);
 // The same with given models (e.g. the rotor and airframe of a trim).
-HarnessResult run_in_process(const Scenario& s, CsvRecorder* rec, ControlsModel& controls,
+HarnessResult run_in_process(const Scenario& s, Recorder* rec, ControlsModel& controls,
                              RotorModel& rotor, AirframeModel& airframe);
 
 }  // namespace heliflex

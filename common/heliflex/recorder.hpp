@@ -1,4 +1,5 @@
-// Records the topics of a run to CSV, one file per topic, with a header that carries units.
+// Records the topics of a run to CSV, one file per topic, with a header that carries units, or
+// to one HDF5 file (RecordFormat).
 // Used by heliflex-monitor (from DDS samples) and heliflex-sim (in process), so that the two
 // produce byte-comparable files. Numbers are written with 17 significant digits (round-trip
 // exact for doubles). Files are flushed at least every `flush_interval` and on destruction.
@@ -48,9 +49,51 @@ struct RecordRates {
 // blade_loads; N 1 to 1000000) to `rates`; ConfigError naming `option` and the allowed values.
 void parse_record_rate(const std::string& spec, const std::string& option, RecordRates& rates);
 
-class CsvRecorder {
+// How a recorder writes the lockstep topics: one CSV file per topic, or one HDF5 file
+// (recording.h5) with a dataset per topic (recorder_hdf5.cpp). service_status.csv is CSV in both.
+enum class RecordFormat { kCsv, kHdf5 };
+// "csv" or "hdf5"; ConfigError naming `option` otherwise.
+RecordFormat parse_record_format(const std::string& text, const std::string& option);
+
+class Hdf5Recording;  // recorder_hdf5.cpp
+struct Hdf5RecordingDeleter {
+  void operator()(Hdf5Recording* h) const;
+};
+using Hdf5RecordingPtr = std::unique_ptr<Hdf5Recording, Hdf5RecordingDeleter>;
+
+// One recorded topic: its columns (the CSV header, units in brackets), then rows of numbers;
+// `integer_columns` are written as integers (step, blade). CSV rows are written as before
+// (17 significant digits); HDF5 rows go to the topic's dataset.
+class TopicFile {
  public:
-  explicit CsvRecorder(const std::string& dir, const RecordRates& rates = {});
+  TopicFile(RecordFormat format, const std::string& dir, const std::string& name,
+            Hdf5Recording* h5);
+  bool header_written() const { return header_written_; }
+  void header(const std::string& columns, std::vector<std::size_t> integer_columns = {0});
+  void row(const std::vector<double>& values);
+  void flush();
+
+ private:
+  std::unique_ptr<CsvFile> csv_;
+  Hdf5Recording* h5_ = nullptr;
+  int dataset_ = -1;
+  std::string name_, line_;
+  std::vector<std::size_t> integer_columns_;
+  bool header_written_ = false;
+};
+
+// A CSV row of `values` as the recorder writes it (integer columns as integers, the others with
+// 17 significant digits), into `line` (cleared first).
+void format_csv_row(const std::vector<double>& values,
+                    const std::vector<std::size_t>& integer_columns, std::string& line);
+
+class Recorder {
+ public:
+  explicit Recorder(const std::string& dir, const RecordRates& rates = {},
+                    RecordFormat format = RecordFormat::kCsv);
+  ~Recorder();
+  Recorder(const Recorder&) = delete;
+  Recorder& operator=(const Recorder&) = delete;
   void controls(const ControlSample& c);
   void airframe(const AirframeSample& a);
   void rotor_loads(const RotorLoadsSample& l);
@@ -66,10 +109,17 @@ class CsvRecorder {
  private:
   std::string dir_;
   RecordRates rates_;
-  CsvFile controls_, airframe_, loads_, rotor_state_, blade_loads_, status_;
-  std::string line_;  // reused buffer
+  Hdf5RecordingPtr h5_;
+  TopicFile controls_, airframe_, loads_, rotor_state_, blade_loads_;
+  CsvFile status_;
+  std::vector<double> row_;  // reused buffer
   std::chrono::steady_clock::time_point last_flush_;
 };
+
+// Writes the CSV files of an HDF5 recording (RUN/recording.h5) into out_dir, byte-identical to
+// what the CSV recorder writes for the same run. ConfigError naming the file for anything that is
+// not a heliflex recording.
+void hdf5_to_csv(const std::string& h5_file, const std::string& out_dir);
 
 // A CSV line of finite numbers separated by commas and nothing else, into `out`; false if not.
 bool parse_csv_numbers(const std::string& line, std::vector<double>& out);

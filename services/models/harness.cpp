@@ -4,14 +4,14 @@
 
 namespace heliflex {
 
-HarnessResult run_in_process(const Scenario& s, CsvRecorder* rec) {
+HarnessResult run_in_process(const Scenario& s, Recorder* rec) {
   auto controls = make_controls_model(s);
   auto rotor = make_rotor_model(s);
   auto airframe = make_airframe_model(s);
   return run_in_process(s, rec, *controls, *rotor, *airframe);
 }
 
-HarnessResult run_in_process(const Scenario& s, CsvRecorder* rec, ControlsModel& controls_m,
+HarnessResult run_in_process(const Scenario& s, Recorder* rec, ControlsModel& controls_m,
                              RotorModel& rotor_m, AirframeModel& airframe_m) {
   ControlsModel* controls = &controls_m;
   RotorModel* rotor = &rotor_m;

@@ -533,7 +533,7 @@ std::unique_ptr<AirframeModel> make_trimmed_airframe(const Scenario& trimmed,
 }
 
 HarnessResult fly_from_trim(const Scenario& trimmed, const Scenario& s, const TrimSolution& t,
-                            CsvRecorder* rec) {
+                            Recorder* rec) {
   if (!t.rotor) throw std::invalid_argument("fly_from_trim: the trim carries no rotor");
   t.rotor->set_time_offset(t.rotor_time_s);
   auto airframe = make_trimmed_airframe(trimmed, s, t);

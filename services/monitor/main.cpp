@@ -42,8 +42,9 @@ DdsOptions observer_dds(DdsOptions o) {
 class Monitor {
  public:
   Monitor(const CommonCli& cli, std::string name, std::string out_dir, double wait_s,
-          bool best_effort, const RecordRates& rates)
+          bool best_effort, const RecordRates& rates, RecordFormat format)
       : rates_(rates),
+        format_(format),
         name_(std::move(name)),
         out_dir_(std::move(out_dir)),
         out_given_(!out_dir_.empty()),
@@ -221,7 +222,7 @@ class Monitor {
         return false;
       }
     }
-    rec_.emplace(out_dir_, rates_);
+    rec_.emplace(out_dir_, rates_, format_);
     std::ofstream(std::filesystem::path(out_dir_) / "scenario.yaml") << config_.scenario_yaml();
     try {
       liveliness_s_ =
@@ -461,6 +462,7 @@ class Monitor {
   }
 
   RecordRates rates_;
+  RecordFormat format_;
   std::string name_;
   std::string out_dir_;
   bool out_given_;  // --out given: a folder taken by another monitor is an error
@@ -480,7 +482,7 @@ class Monitor {
   fdds::WaitSet ws_;
   heliflex::RunConfig config_;
   std::string run_id_;
-  std::optional<CsvRecorder> rec_;
+  std::optional<Recorder> rec_;
   std::optional<heliflex::RunSummary> summary_;
   bool ready_ = false;
   SteadyClock::time_point all_matched_since_{};  // every reader matched since (else epoch)
@@ -545,6 +547,10 @@ int main(int argc, char** argv) {
                  "TOPIC=every:N: record only every N-th step of a topic (controls, "
                  "airframe_state, rotor_loads, rotor_state, blade_loads); repeatable, default "
                  "every step");
+  std::string format = "csv";
+  app.add_option("--format", format,
+                 "csv (a file per topic) or hdf5 (recording.h5; heliflex-report --to-csv converts)")
+      ->capture_default_str();
   app.add_option("--wait-s", wait_s, "how long to wait for a run to appear (s)")
       ->capture_default_str()
       ->check(CLI::Range(0.1, 86400.0));
@@ -563,9 +569,10 @@ int main(int argc, char** argv) {
                         "'" + name + "' is not allowed: 1 to 64 characters of A-Z a-z 0-9 - _ . :");
     RecordRates rates;
     for (const std::string& spec : record) parse_record_rate(spec, "--record", rates);
+    const RecordFormat record_format = parse_record_format(format, "--format");
     int rc = exit_code::kInternal;
     {
-      Monitor m(cli, name, out_dir, wait_s, best_effort, rates);
+      Monitor m(cli, name, out_dir, wait_s, best_effort, rates, record_format);
       rc = m.run();
       arm_exit_watchdog(rc);  // the recording is flushed; DDS teardown must not hold it
     }

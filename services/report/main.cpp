@@ -1,4 +1,5 @@
-// heliflex-report: prints a short human summary of a run folder's report.json.
+// heliflex-report: prints a short human summary of a run folder's report.json, or converts its
+// HDF5 recording to CSV (--to-csv).
 #include <CLI/CLI.hpp>
 #include <cmath>
 #include <filesystem>
@@ -11,6 +12,7 @@
 
 #include "heliflex/build_id.hpp"
 #include "heliflex/errors.hpp"
+#include "heliflex/recorder.hpp"
 #include "heliflex/table1.hpp"
 
 namespace {
@@ -67,10 +69,26 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", heliflex::version_line());
   std::string dir;
   app.add_option("run_folder", dir, "run folder with report.json")->required();
+  std::string to_csv;
+  app.add_option("--to-csv", to_csv,
+                 "write the CSV files of the folder's HDF5 recording (recording.h5) into this "
+                 "folder (byte-identical to a CSV recording) instead of the summary");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e) == 0 ? 0 : heliflex::exit_code::kConfig;
+  }
+  if (!to_csv.empty()) {
+    try {
+      heliflex::hdf5_to_csv((std::filesystem::path(dir) / "recording.h5").string(), to_csv);
+      return heliflex::exit_code::kOk;
+    } catch (const heliflex::ConfigError& e) {
+      std::cerr << e.what() << "\n";
+      return heliflex::exit_code::kConfig;
+    } catch (const std::exception& e) {
+      std::cerr << "heliflex-report --to-csv: " << e.what() << "\n";
+      return heliflex::exit_code::kInternal;
+    }
   }
   const auto path = std::filesystem::path(dir) / "report.json";
   std::ifstream in(path);

@@ -89,6 +89,10 @@ int main(int argc, char** argv) {
                  "TOPIC=every:N: record only every N-th step of a topic (controls, "
                  "airframe_state, rotor_loads, rotor_state, blade_loads); repeatable, default "
                  "every step");
+  std::string format = "csv";
+  app.add_option("--format", format,
+                 "csv (a file per topic) or hdf5 (recording.h5; heliflex-report --to-csv converts)")
+      ->capture_default_str();
   try {
     app.parse(argc, argv);
     if (scenario_file.empty() && replay_dir.empty())
@@ -109,6 +113,7 @@ int main(int argc, char** argv) {
   try {
     RecordRates rates;
     for (const std::string& spec : record) parse_record_rate(spec, "--record", rates);
+    const RecordFormat record_format = parse_record_format(format, "--format");
     Scenario s = load_scenario_file(scenario_file);
     if (!replay_dir.empty())
       s = replay_scenario(s, (std::filesystem::path(replay_dir) / "controls.csv").string());
@@ -142,7 +147,7 @@ int main(int argc, char** argv) {
     r.scenario = s.name;
     std::filesystem::create_directories(out_dir);
     std::ofstream(std::filesystem::path(out_dir) / "scenario.yaml") << s.yaml_text;
-    CsvRecorder rec(out_dir, rates);
+    Recorder rec(out_dir, rates, record_format);
     const HarnessResult h =
         trim ? fly_from_trim(*trimmed, s, *trim, &rec) : run_in_process(s, &rec);
     r.steps = h.steps;

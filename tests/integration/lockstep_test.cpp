@@ -239,6 +239,49 @@ TEST_F(Lockstep, RecordingRatesAreTheSameInProcessAndDistributed) {
       << log("bad-monitor");
 }
 
+// --format hdf5: the monitor records recording.h5 (one dataset per topic), and
+// heliflex-report --to-csv turns it into CSV files byte-identical to heliflex-sim's CSV
+// recording; a bad --format exits 2, and so does --to-csv of a folder without a recording.
+TEST_F(Lockstep, Hdf5RecordingConvertsToTheCsvRecording) {
+  init(204);
+  const auto sc = write_scenario("bo105.yaml",
+                                 "system: bo105\naircraft: bo105.yaml\n"
+                                 "flight: {speed_kt: 0, altitude_m: 100}\n"
+                                 "fidelity: {modes_per_dof: 2, elements: 10, modal_damping: 0.02}\n"
+                                 "run: {dt_s: 0.002, duration_s: 0.6}\n"
+                                 "controls: {trim: {theta0_deg: 7.5, theta0tr_deg: 8}}\n");
+  FullRun r = start_all(sc, dir_ / "run", true, {{"monitor", {"--format", "hdf5"}}});
+  expect_all_exit(r, 0);
+  ASSERT_TRUE(std::filesystem::exists(dir_ / "run" / "recording.h5"));
+  EXPECT_FALSE(std::filesystem::exists(dir_ / "run" / "rotor_loads.csv"));
+  run_sim(sc, "sim");
+  Process conv(bin("heliflex-report"),
+               {(dir_ / "run").string(), "--to-csv", (dir_ / "csv").string()},
+               (dir_ / "conv.log").string());
+  ASSERT_TRUE(conv.wait_for(kProcessDeadline));
+  ASSERT_EQ(*conv.exit_code(), 0) << read_file(dir_ / "conv.log");
+  for (const char* f : kRecordedTopics) {
+    EXPECT_GE(count_lines(dir_ / "sim" / f), 301u) << f;
+    EXPECT_EQ(read_file(dir_ / "csv" / f), read_file(dir_ / "sim" / f)) << f;
+  }
+  Process bad(bin("heliflex-sim"),
+              {"--scenario", sc.string(), "--out", (dir_ / "bad").string(), "--format", "xml"},
+              (dir_ / "bad.log").string());
+  ASSERT_TRUE(bad.wait_for(kProcessDeadline));
+  EXPECT_EQ(*bad.exit_code(), 2);
+  EXPECT_NE(read_file(dir_ / "bad.log").find("--format: 'xml' is not allowed; one of: csv, hdf5"),
+            std::string::npos)
+      << read_file(dir_ / "bad.log");
+  Process none(bin("heliflex-report"),
+               {(dir_ / "sim").string(), "--to-csv", (dir_ / "csv2").string()},
+               (dir_ / "none.log").string());
+  ASSERT_TRUE(none.wait_for(kProcessDeadline));
+  EXPECT_EQ(*none.exit_code(), 2);
+  EXPECT_NE(read_file(dir_ / "none.log").find("recording.h5: (file): does not exist"),
+            std::string::npos)
+      << read_file(dir_ / "none.log");
+}
+
 // Any of the stepped services killed mid-run: the supervisor ends the run naming it, every
 // other process exits by itself, and the monitor's recording so far is on disk.
 class KilledService : public Lockstep, public ::testing::WithParamInterface<const char*> {};

@@ -21,6 +21,12 @@ YAML
     { echo "heliflex-sim $v failed"; cat "$work/$v.log"; exit 1; }
 done
 is_png() { [ -s "$1" ] && [ "$(head -c 4 "$1" | tail -c 3)" = "PNG" ]; }
+# An HDF5 recording: plot.sh converts it to CSV first (the same files as a CSV recording).
+"$sim" --scenario "$work/none.yaml" --out "$work/h5" --format hdf5 >"$work/h5.log" 2>&1 ||
+  { echo "heliflex-sim --format hdf5 failed"; cat "$work/h5.log"; exit 1; }
+"$src/deploy/plot.sh" "$work/h5" >/dev/null
+is_png "$work/h5/rates.png" || { echo "plot.sh of an HDF5 recording: no rates.png"; exit 1; }
+cmp -s "$work/h5/rotor_loads.csv" "$work/none/rotor_loads.csv" || { echo "converted rotor_loads.csv differs"; exit 1; }
 listed="$("$src/deploy/plot.sh" "$work/curvature" --compare "$work/none")"
 for f in rates attitude rotor blade_loads rates_compare; do
   grep -qx "$work/curvature/$f.png" <<<"$listed" || { echo "plot.sh did not list $f.png: $listed"; exit 1; }

@@ -213,7 +213,7 @@ TEST(ReplayControls, ARecordedControlsCsvIsReadBackBitForBit) {
   const auto d = temp_dir("replay");
   std::vector<ControlSample> flown;
   {
-    CsvRecorder rec(d.string());
+    Recorder rec(d.string());
     for (int k = 0; k < 50; ++k) {
       ControlSample c;
       c.step = k;
@@ -400,7 +400,7 @@ TEST(Scas, RateDampingHoldsThePitchAt80ktAfterAPulse) {
     const Scenario s = flight_scenario(s0, run.trim);
     const auto d = temp_dir(scas ? "scas-on" : "scas-off");
     {
-      CsvRecorder rec(d.string());
+      Recorder rec(d.string());
       fly_from_trim(s0, s, run.trim, &rec);
     }
     std::ifstream in(d / "airframe_state.csv");

@@ -313,7 +313,7 @@ TEST(TrimBo105, FlightFromTrimStartsInEquilibrium) {
   const Scenario flight = flight_from(s, t);
   const std::string dir =
       (std::filesystem::temp_directory_path() / "heliflex-trim-equilibrium").string();
-  CsvRecorder rec(dir);
+  Recorder rec(dir);
   fly_from_trim(s, flight, t, &rec);
   rec.flush();
   double u0 = 0, w0 = 0, max_rate = 0, max_dv = 0;
@@ -389,7 +389,7 @@ TEST(TrimBo105, NearHoverLateralManoeuvre) {
   const Scenario flight = flight_from(s, t, 2.5);
   const std::string dir =
       (std::filesystem::temp_directory_path() / "heliflex-near-hover-lateral").string();
-  CsvRecorder rec(dir);
+  Recorder rec(dir);
   fly_from_trim(s, flight, t, &rec);
   rec.flush();
   double before = 0, p_peak = 0, q_peak = 0;

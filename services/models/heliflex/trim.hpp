@@ -206,9 +206,9 @@ std::unique_ptr<AirframeModel> make_trimmed_airframe(const Scenario& trimmed,
 // airframe in the trimmed state with the settled tail-rotor inflow, and the controls of
 // `flight_scenario` (which carries the trim controls as its controls.trim). Records to `rec`.
 struct HarnessResult;
-class CsvRecorder;
+class Recorder;
 HarnessResult fly_from_trim(const Scenario& trimmed, const Scenario& flight_scenario,
-                            const TrimSolution& trim, CsvRecorder* rec);
+                            const TrimSolution& trim, Recorder* rec);
 
 // Wind-tunnel trim (the paper's loads cases): the rotor alone on a fixed hub in a uniform stream
 // at the scenario's trim.advance_ratio and trim.shaft_angle_deg; collective and both cyclics
