@@ -1,7 +1,8 @@
 #!/bin/bash
 # deploy/run.sh as a user runs it, with --realtime and --pin, on the two-mass system: the run
 # ends ok, the services say which priority they got (SCHED_FIFO as root, else the refusal), and
-# the recordings equal heliflex-sim's (with --record passed to the monitor). Usage: run_sh_test.sh SOURCE_DIR DOMAIN
+# the recordings equal heliflex-sim's (with --record and --format hdf5 passed to the monitor,
+# converted back to CSV). Usage: run_sh_test.sh SOURCE_DIR DOMAIN
 set -euo pipefail
 src="$1"
 domain="$2"
@@ -19,7 +20,7 @@ verification: {mass1_kg: 1, mass2_kg: 2, stiffness_n_m: 400, x2_m: 0.05}
 controls: {inputs: [{control: aux0, shape: step, start_s: 0, amplitude: 10}]}
 YAML
 out="$(HELIFLEX_NO_BUILD=1 timeout 120 "$src/deploy/run.sh" "$work/s.yaml" --domain "$domain" \
-  --realtime --pin --record rotor_loads=every:5 2>"$work/run.log" | tail -1)"
+  --realtime --pin --record rotor_loads=every:5 --format hdf5 2>"$work/run.log" | tail -1)"
 grep -q '"status": "ok"' "$out/report.json" || { echo "run failed:"; cat "$out/report.json"; tail -20 "$work/run.log"; exit 1; }
 grep -q '"lateness_ms"' "$out/report.json" || { echo "no lateness_ms in report.json"; exit 1; }
 for svc in rotor airframe controls; do
@@ -32,6 +33,8 @@ for svc in rotor airframe controls; do
 done
 "$src/build/bin/heliflex-sim" --scenario "$work/s.yaml" --out "$work/sim" \
   --record rotor_loads=every:5 >/dev/null 2>&1
+[ -f "$out/recording.h5" ] && [ ! -f "$out/rotor_loads.csv" ] || { echo "--format hdf5: no recording.h5"; ls "$out"; exit 1; }
+"$src/build/bin/heliflex-report" "$out" --to-csv "$out" || { echo "heliflex-report --to-csv failed"; exit 1; }
 [ "$(wc -l < "$out/rotor_loads.csv")" = 101 ] || { echo "--record rotor_loads=every:5: not 100 rows"; exit 1; }
 for f in controls.csv airframe_state.csv rotor_loads.csv rotor_state.csv; do
   cmp -s "$out/$f" "$work/sim/$f" || { echo "$f differs from heliflex-sim"; exit 1; }
