@@ -175,14 +175,20 @@ TEST_F(Lockstep, RunFallingBehindEndsAtMaxLag) {
 
 // The Bo 105 (elastic rotor with blade-element aerodynamics and uniform inflow, rigid-body
 // airframe) distributed over the services gives the same bytes as heliflex-sim.
+// With the wake curvature on and a cyclic pulse (so that the curvature states move), a Bo 105
+// run is byte-identical distributed and in process.
 TEST_F(Lockstep, Bo105DistributedEqualsInProcess) {
   init(124);
-  const auto sc = write_scenario("bo105.yaml",
-                                 "system: bo105\naircraft: bo105.yaml\n"
-                                 "flight: {speed_kt: 0, altitude_m: 100}\n"
-                                 "fidelity: {modes_per_dof: 3, elements: 12, modal_damping: 0.02}\n"
-                                 "run: {dt_s: 0.002, duration_s: 0.4}\n"
-                                 "controls: {trim: {theta0_deg: 7.5, theta0tr_deg: 8}}\n");
+  const auto sc = write_scenario(
+      "bo105.yaml",
+      "system: bo105\naircraft: bo105.yaml\n"
+      "flight: {speed_kt: 0, altitude_m: 100}\n"
+      "fidelity: {modes_per_dof: 3, elements: 12, modal_damping: 0.02,\n"
+      "           wake_distortion: curvature}\n"
+      "run: {dt_s: 0.002, duration_s: 0.4}\n"
+      "controls: {trim: {theta0_deg: 7.5, theta0tr_deg: 8},\n"
+      "           inputs: [{control: theta1c, shape: pulse, start_s: 0.05, width_s: 0.1,\n"
+      "                     amplitude_deg: 1}]}\n");
   FullRun r = start_all(sc, dir_ / "run");
   expect_all_exit(r, 0);
   Process sim(bin("heliflex-sim"), {"--scenario", sc.string(), "--out", (dir_ / "sim").string()},
