@@ -34,8 +34,16 @@ void CsvFile::flush() {
   std::fflush(f_);
 }
 
+namespace {
+// The recorder's number format: 17 significant digits (round-trip exact).
+void append_number(std::string& line, double v) {
+  fmt::format_to(std::back_inserter(line), "{:.17g}", v);
+}
+}  // namespace
+
 void append_csv(std::string& line, double v) {
-  fmt::format_to(std::back_inserter(line), ",{:.17g}", v);
+  line.push_back(',');
+  append_number(line, v);
 }
 
 namespace {
@@ -62,17 +70,16 @@ constexpr const char* kControlsHeader =
     "aux3[N]";
 
 void parse_record_rate(const std::string& spec, const std::string& option, RecordRates& r) {
-  const std::string allowed =
-      "TOPIC=every:N, TOPIC one of controls, airframe_state, rotor_loads, rotor_state, "
-      "blade_loads, N in [1, 1000000]";
+  constexpr long long RecordRates::*kRate[] = {&RecordRates::controls, &RecordRates::airframe_state,
+                                               &RecordRates::rotor_loads, &RecordRates::rotor_state,
+                                               &RecordRates::blade_loads};
+  std::string names;
+  long long* rate = nullptr;
   const auto eq = spec.find('=');
-  const std::string topic = spec.substr(0, eq);
-  long long* rate = topic == "controls"         ? &r.controls
-                    : topic == "airframe_state" ? &r.airframe_state
-                    : topic == "rotor_loads"    ? &r.rotor_loads
-                    : topic == "rotor_state"    ? &r.rotor_state
-                    : topic == "blade_loads"    ? &r.blade_loads
-                                                : nullptr;
+  for (std::size_t i = 0; i < std::size(kRecordedTopicNames); ++i) {
+    names += (i ? ", " : "") + std::string(kRecordedTopicNames[i]);
+    if (spec.compare(0, eq, kRecordedTopicNames[i]) == 0) rate = &(r.*kRate[i]);
+  }
   const std::string value = eq == std::string::npos ? "" : spec.substr(eq + 1);
   long long n = 0;
   std::size_t used = 0;
@@ -84,7 +91,9 @@ void parse_record_rate(const std::string& spec, const std::string& option, Recor
     }
   }
   if (!rate || used == 0 || used != value.size() - 6 || n < 1 || n > 1000000)
-    throw ConfigError("(command line)", option, "'" + spec + "' is not allowed; " + allowed);
+    throw ConfigError("(command line)", option,
+                      "'" + spec + "' is not allowed; TOPIC=every:N, TOPIC one of " + names +
+                          ", N in [1, 1000000]");
   *rate = n;
 }
 
@@ -104,7 +113,7 @@ void format_csv_row(const std::vector<double>& v, const std::vector<std::size_t>
       fmt::format_to(std::back_inserter(line), "{}", static_cast<long long>(v[i]));
       ++next_int;
     } else {
-      fmt::format_to(std::back_inserter(line), "{:.17g}", v[i]);
+      append_number(line, v[i]);
     }
   }
 }
@@ -141,11 +150,11 @@ Recorder::Recorder(const std::string& dir, const RecordRates& rates, RecordForma
     : dir_(dir),
       rates_(rates),
       h5_(format == RecordFormat::kHdf5 ? hdf5_open(in_dir(dir, "recording.h5")) : nullptr),
-      controls_(format, dir, "controls", h5_.get()),
-      airframe_(format, dir, "airframe_state", h5_.get()),
-      loads_(format, dir, "rotor_loads", h5_.get()),
-      rotor_state_(format, dir, "rotor_state", h5_.get()),
-      blade_loads_(format, dir, "blade_loads", h5_.get()),
+      controls_(format, dir, kRecordedTopicNames[0], h5_.get()),
+      airframe_(format, dir, kRecordedTopicNames[1], h5_.get()),
+      loads_(format, dir, kRecordedTopicNames[2], h5_.get()),
+      rotor_state_(format, dir, kRecordedTopicNames[3], h5_.get()),
+      blade_loads_(format, dir, kRecordedTopicNames[4], h5_.get()),
       status_(in_dir(dir, "service_status.csv")),
       last_flush_(std::chrono::steady_clock::now()) {
   controls_.header(kControlsHeader);
@@ -157,10 +166,6 @@ Recorder::Recorder(const std::string& dir, const RecordRates& rates, RecordForma
       "step,t[s],Fx_fus[N],Fy_fus[N],Fz_fus[N],Mx_fus[Nm],My_fus[Nm],Mz_fus[Nm],Fx_O[N],"
       "Fy_O[N],Fz_O[N],Mx_O[Nm],My_O[Nm],Mz_O[Nm],thrust[N],torque[Nm],power[W]");
   status_.header("service,instance,state,step,t[s],heartbeat,message");
-}
-
-Recorder::~Recorder() {
-  flush();
 }
 
 void Recorder::controls(const ControlSample& c) {

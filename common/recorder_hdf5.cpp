@@ -23,8 +23,6 @@ namespace heliflex {
 namespace {
 constexpr const char* kFormat = "heliflex recording 1";
 constexpr hsize_t kBlockRows = 256;
-const char* const kTopics[] = {"controls", "airframe_state", "rotor_loads", "rotor_state",
-                               "blade_loads"};
 
 struct Dataset {
   std::string name;
@@ -204,7 +202,7 @@ void hdf5_to_csv(const std::string& file, const std::string& out_dir) {
   std::filesystem::create_directories(out_dir);
   std::vector<double> all, row;
   std::string line;
-  for (const char* name : kTopics) {
+  for (const char* name : kRecordedTopicNames) {
     CsvFile csv((std::filesystem::path(out_dir) / (std::string(name) + ".csv")).string());
     if (H5Lexists(f, name, H5P_DEFAULT) <= 0) continue;  // never recorded: empty, as the CSV's
     const hid_t d = H5Dopen2(f, name, H5P_DEFAULT);

@@ -41,6 +41,9 @@ class CsvFile {
 // Which steps of each recorded topic are written: a step k is written when k % every == 0 (so
 // that every recorder of a run, in process or distributed, keeps the same rows). The blade
 // loads of a kept step are written for every blade. Default: every step of every topic.
+// The recorded lockstep topics, by the names of their files (NAME.csv) and HDF5 datasets (/NAME).
+inline constexpr const char* kRecordedTopicNames[] = {"controls", "airframe_state", "rotor_loads",
+                                                      "rotor_state", "blade_loads"};
 struct RecordRates {
   long long controls = 1, airframe_state = 1, rotor_loads = 1, rotor_state = 1, blade_loads = 1;
   bool operator==(const RecordRates&) const = default;
@@ -91,7 +94,6 @@ class Recorder {
  public:
   explicit Recorder(const std::string& dir, const RecordRates& rates = {},
                     RecordFormat format = RecordFormat::kCsv);
-  ~Recorder();
   Recorder(const Recorder&) = delete;
   Recorder& operator=(const Recorder&) = delete;
   void controls(const ControlSample& c);

@@ -23,6 +23,7 @@
 #include "heliflex/dds/convert.hpp"
 #include "heliflex/dds/service_base.hpp"
 #include "heliflex/errors.hpp"
+#include "heliflex/record_cli.hpp"
 #include "heliflex/recorder.hpp"
 #include "heliflex/scenario.hpp"
 
@@ -542,15 +543,8 @@ int main(int argc, char** argv) {
   app.add_flag("--best-effort", best_effort,
                "BEST_EFFORT readers for the lockstep data: costs the writers nothing, may lose "
                "samples under load (default RELIABLE: complete recording)");
-  std::vector<std::string> record;
-  app.add_option("--record", record,
-                 "TOPIC=every:N: record only every N-th step of a topic (controls, "
-                 "airframe_state, rotor_loads, rotor_state, blade_loads); repeatable, default "
-                 "every step");
-  std::string format = "csv";
-  app.add_option("--format", format,
-                 "csv (a file per topic) or hdf5 (recording.h5; heliflex-report --to-csv converts)")
-      ->capture_default_str();
+  RecordCli recording;
+  recording.add(app);
   app.add_option("--wait-s", wait_s, "how long to wait for a run to appear (s)")
       ->capture_default_str()
       ->check(CLI::Range(0.1, 86400.0));
@@ -567,9 +561,8 @@ int main(int argc, char** argv) {
     if (!valid_run_name(name))
       throw ConfigError("(command line)", "--name",
                         "'" + name + "' is not allowed: 1 to 64 characters of A-Z a-z 0-9 - _ . :");
-    RecordRates rates;
-    for (const std::string& spec : record) parse_record_rate(spec, "--record", rates);
-    const RecordFormat record_format = parse_record_format(format, "--format");
+    const RecordRates rates = recording.rates();
+    const RecordFormat record_format = recording.record_format();
     int rc = exit_code::kInternal;
     {
       Monitor m(cli, name, out_dir, wait_s, best_effort, rates, record_format);

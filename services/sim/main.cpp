@@ -14,6 +14,7 @@
 #include "heliflex/config_cli.hpp"
 #include "heliflex/errors.hpp"
 #include "heliflex/harness.hpp"
+#include "heliflex/record_cli.hpp"
 #include "heliflex/report.hpp"
 #include "heliflex/trim.hpp"
 #include "heliflex/trim_report.hpp"
@@ -84,15 +85,8 @@ int main(int argc, char** argv) {
   app.add_option("--trim-sweep", sweep,
                  "FROM:TO:STEP (kt): trim the scenario's aircraft at each speed, write "
                  "trim_sweep.csv to --out and no time run");
-  std::vector<std::string> record;
-  app.add_option("--record", record,
-                 "TOPIC=every:N: record only every N-th step of a topic (controls, "
-                 "airframe_state, rotor_loads, rotor_state, blade_loads); repeatable, default "
-                 "every step");
-  std::string format = "csv";
-  app.add_option("--format", format,
-                 "csv (a file per topic) or hdf5 (recording.h5; heliflex-report --to-csv converts)")
-      ->capture_default_str();
+  RecordCli recording;
+  recording.add(app);
   try {
     app.parse(argc, argv);
     if (scenario_file.empty() && replay_dir.empty())
@@ -111,9 +105,8 @@ int main(int argc, char** argv) {
   r.scenario = scenario_file;
   r.run_id = "in-process";
   try {
-    RecordRates rates;
-    for (const std::string& spec : record) parse_record_rate(spec, "--record", rates);
-    const RecordFormat record_format = parse_record_format(format, "--format");
+    const RecordRates rates = recording.rates();
+    const RecordFormat record_format = recording.record_format();
     Scenario s = load_scenario_file(scenario_file);
     if (!replay_dir.empty())
       s = replay_scenario(s, (std::filesystem::path(replay_dir) / "controls.csv").string());

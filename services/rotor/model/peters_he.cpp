@@ -157,7 +157,7 @@ FirstHarmonicInflow PetersHeInflow::first_harmonic() const {
   f.lambda =
       Vec3(lambda0(), sin12_ >= 0 ? k * b_(sin12_) : 0.0, cos12_ >= 0 ? k * a_(cos12_) : 0.0);
   f.lambda_mean = lambda_mean_ < 0 ? lambda0() : lambda_mean_;
-  f.skew_x = std::max(X_, 0.0);
+  f.skew_x = X_;
   f.wind_azimuth = psi_wind_;
   return f;
 }

@@ -54,21 +54,19 @@ RotorRole::RotorRole(const RotorInstallation& inst, const RotorFidelity& fid, do
       table_(std::make_shared<AirfoilTable>(load_c81(inst.airfoil_file))),
       aero_(table_, inst.air_density, inst.speed_of_sound),
       inflow_(load_blade_file(inst.blade_file).radius, inst.omega, inst.air_density) {
-  aero_.set_inflow(&inflow_);
   const InducedVelocity* induced = &inflow_;
   if (fid.inflow_harmonics >= 0) {
-    peters_he_.emplace(load_blade_file(inst.blade_file).radius, inst.omega, inst.air_density,
-                       fid.inflow_harmonics, fid.inflow_radial_power, rotor_.element_radii(),
-                       rotor_.element_widths(), inst.blades);
+    peters_he_.emplace(inflow_.radius(), inst.omega, inst.air_density, fid.inflow_harmonics,
+                       fid.inflow_radial_power, rotor_.element_radii(), rotor_.element_widths(),
+                       inst.blades);
     induced = &*peters_he_;
-    aero_.set_inflow(induced);
   }
   if (fid.wake_curvature) {
-    curvature_.emplace(*induced, load_blade_file(inst.blade_file).radius, inst.omega,
-                       inst.air_density, fid.wake_curvature_kr);
+    curvature_.emplace(*induced, inflow_.radius(), inst.omega, inst.air_density,
+                       fid.wake_curvature_kr);
     induced = &*curvature_;
-    aero_.set_inflow(induced);
   }
+  aero_.set_inflow(induced);
   if (fid.unsteady_aero) {
     unsteady_.emplace(table_, inst.air_density, inst.speed_of_sound, inst.blades, fid.elements, dt,
                       on_rotor_constants());

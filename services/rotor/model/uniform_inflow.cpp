@@ -19,18 +19,19 @@ void UniformInflow::advance(const Vec3& u_o, double T, double dt) {
   const double mu_z = u_o.z() / tip_speed_;  // climbing (hub moving up) adds inflow
   const double vt = std::sqrt(mu * mu + (lambda0_ + mu_z) * (lambda0_ + mu_z));
   lambda0_ += dt * omega_ / kM * (thrust_coefficient(T) - 2.0 * vt * lambda0_);
-  if (mu > 0.01) wind_azimuth_ = std::atan2(-u_o.y(), -u_o.x());
-  const double chi =
-      std::min(std::atan2(mu, std::abs(lambda0_ + mu_z)), 89.0 * std::numbers::pi / 180);
-  skew_x_ = std::tan(0.5 * chi);
+  // Kept for first_harmonic(), which only the wake curvature asks for: no trigonometry here.
+  mu_ = mu, mu_z_ = mu_z;
+  if (mu > 0.01) wind_ = {-u_o.x(), -u_o.y()};
 }
 
 FirstHarmonicInflow UniformInflow::first_harmonic() const {
   FirstHarmonicInflow f;
   f.lambda = Vec3(lambda0_, 0, 0);
   f.lambda_mean = lambda0_;
-  f.skew_x = skew_x_;
-  f.wind_azimuth = wind_azimuth_;
+  const double chi =
+      std::min(std::atan2(mu_, std::abs(lambda0_ + mu_z_)), 89.0 * std::numbers::pi / 180);
+  f.skew_x = std::tan(0.5 * chi);
+  f.wind_azimuth = std::atan2(wind_.second, wind_.first);  // 0 before the first wind
   return f;
 }
 

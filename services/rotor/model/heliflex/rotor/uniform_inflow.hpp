@@ -8,6 +8,8 @@
 // aerodynamics issue.
 #pragma once
 
+#include <utility>
+
 #include "heliflex/rotor/blade_element.hpp"
 #include "heliflex/rotor/wake_curvature.hpp"
 
@@ -25,10 +27,12 @@ class UniformInflow final : public InducedVelocity {
   // atan2(mu, lambda0 + mu_z)) and its downstream direction (held below mu = 0.01).
   FirstHarmonicInflow first_harmonic() const;
   double thrust_coefficient(double thrust_n) const;
+  double radius() const { return radius_; }  // m
 
  private:
   double radius_, omega_, rho_, tip_speed_, lambda0_;
-  double skew_x_ = 0, wind_azimuth_ = 0;
+  double mu_ = 0, mu_z_ = 0;                  // of the last step
+  std::pair<double, double> wind_{0.0, 0.0};  // last in-plane downstream direction (mu > 0.01)
 };
 
 }  // namespace heliflex::rotor
