@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# Runs a scenario with every service as its own process on this host (shared memory between the
-# services, loopback UDP for monitors), and leaves the run folder out/<run-id>/ with report.json
+# Runs a scenario with every service as its own process on this host (loopback UDP; shared memory
+# between the services with HELIFLEX_TRANSPORT=shm), and leaves the run folder out/<run-id>/ with report.json
 # and the recorded topics. Last line of output: the run folder.
 #
 #   deploy/run.sh [SCENARIO] [--domain N] [--profile FILE.xml] [--pin] [--realtime] [--secure [DIR]]

@@ -128,6 +128,11 @@ set_tests_properties(install.consumer PROPERTIES LABELS integration TIMEOUT 400)
 endif()
 
 if(HELIFLEX_BUILD_BENCHMARKS)
+# LD_PRELOAD shim of tests/bench/frozen_peer.sh (a process frozen holding a shared-memory lock).
+add_library(heliflex_freeze_shim MODULE bench/freeze_shim.cpp)
+target_link_libraries(heliflex_freeze_shim PRIVATE ${CMAKE_DL_LIBS})
+target_compile_options(heliflex_freeze_shim PRIVATE ${HELIFLEX_WARNINGS})
+set_target_properties(heliflex_freeze_shim PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
 add_executable(lockstep_bench bench/lockstep_bench.cpp)
 target_include_directories(lockstep_bench PRIVATE support)
 target_compile_definitions(lockstep_bench PRIVATE HELIFLEX_BIN_DIR="${CMAKE_BINARY_DIR}/bin")

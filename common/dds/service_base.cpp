@@ -40,6 +40,9 @@ void install_signal_handlers() {
   sigemptyset(&sa.sa_mask);
   sigaction(SIGINT, &sa, nullptr);
   sigaction(SIGTERM, &sa, nullptr);
+  // A closed terminal (or a stopped process whose process group is orphaned) gets SIGHUP: end
+  // as on SIGINT, recording flushed, instead of dying with what was buffered.
+  sigaction(SIGHUP, &sa, nullptr);
   std::signal(SIGPIPE, SIG_IGN);
 }
 
@@ -66,7 +69,8 @@ void CommonCli::add(CLI::App& app) {
                  "Fast DDS XML profile with a participant profile 'heliflex_participant' (env "
                  "HELIFLEX_PROFILE); default: built-in local profile");
   app.add_option("--transport", dds.transport,
-                 "built-in profile transport: shm (shared memory + loopback UDP) or udp (loopback)")
+                 "built-in profile transport: udp (loopback) or shm (shared memory + loopback "
+                 "UDP; a frozen process can stall the others, docs/DESIGN.md section 3)")
       ->capture_default_str();
   app.add_option("--security", dds.security_dir,
                  "DDS Security folder from deploy/security/make-certs.sh (env HELIFLEX_SECURITY); "

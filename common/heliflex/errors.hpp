@@ -27,7 +27,7 @@ inline constexpr int kInternal = 1;   // unexpected failure (bug, I/O error)
 inline constexpr int kConfig = 2;     // bad command line or configuration
 inline constexpr int kPeerFault = 3;  // a peer died, hung, was missing or duplicated; deadline
 inline constexpr int kAborted = 4;    // the supervisor aborted the run
-inline constexpr int kSignal = 130;   // stopped by SIGINT/SIGTERM
+inline constexpr int kSignal = 130;   // stopped by SIGINT/SIGTERM/SIGHUP
 }  // namespace exit_code
 
 }  // namespace heliflex

@@ -524,10 +524,12 @@ int main(int argc, char** argv) {
   CLI::App app{"heliflex monitor: records every topic of a run and prints its status"};
   app.set_version_flag("--version", version_line());
   CommonCli cli;
-  // A monitor attaches over UDP (loopback in the built-in profile), never shared memory: a
-  // stopped shared-memory reader holds the writers' buffers and would stall the lockstep, a
-  // stopped UDP reader only loses datagrams in its own socket buffer.
-  if (!std::getenv("HELIFLEX_TRANSPORT")) cli.dds.transport = "udp";
+  // A monitor attaches over UDP (loopback in the built-in profile), never shared memory, even
+  // when the services use --transport shm: a stopped shared-memory reader holds the writers'
+  // buffers and port locks and would stall the lockstep, a stopped UDP reader only loses
+  // datagrams in its own socket buffer. HELIFLEX_TRANSPORT (the services' setting) does not
+  // apply; an explicit --transport shm does.
+  cli.dds.transport = "udp";
   cli.add(app);
   std::string out_dir;
   double wait_s = 60;

@@ -38,7 +38,7 @@ struct Row {
 // pin: rotor and airframe (the critical path) on CPU 0, controls, supervisor, monitor on CPU 1.
 Row distributed(const std::string& bin, const std::filesystem::path& dir, const std::string& sc,
                 int domain, bool monitor, bool stop_monitor, const std::string& name,
-                bool pin = false) {
+                bool pin = false, const std::string& transport = "shm") {
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   const std::string d = std::to_string(domain);
@@ -51,11 +51,11 @@ Row distributed(const std::string& bin, const std::filesystem::path& dir, const 
     return std::make_unique<Process>("/usr/bin/taskset", args, logfile);
   };
   for (const char* s : {"rotor", "airframe", "controls"})
-    ps.push_back(spawn(bin + "/heliflex-" + s, {"--domain", d},
+    ps.push_back(spawn(bin + "/heliflex-" + s, {"--domain", d, "--transport", transport},
                        std::string(s) == "controls" ? "1" : "0", log(s)));
   std::unique_ptr<Process> mon;
-  std::vector<std::string> sup_args{"--domain", d,       "--scenario",
-                                    sc,         "--out", (dir / "out").string()};
+  std::vector<std::string> sup_args{"--domain",   d,  "--transport", transport,
+                                    "--scenario", sc, "--out",       (dir / "out").string()};
   if (monitor) {
     mon = std::make_unique<Process>(
         bin + "/heliflex-monitor",
@@ -170,6 +170,9 @@ int main(int argc, char** argv) {
   const Row dist = best_of(repeats, [&] {
     return distributed(bin, dir / "d", sc, domain, false, false, "distributed (shm)");
   });
+  const Row dist_udp = best_of(repeats, [&] {
+    return distributed(bin, dir / "u", sc, domain, false, false, "distributed (udp)", false, "udp");
+  });
   floors.push_back(pipe_floor(20000));
   const Row dist_pin = best_of(repeats, [&] {
     return distributed(bin, dir / "p", sc, domain, false, false, "distributed (shm, pinned)", true);
@@ -190,7 +193,7 @@ int main(int argc, char** argv) {
   std::printf(
       "| run | steps/s | step median (us) | step p99 (us) | wall (s) | ratio to in-process |\n");
   std::printf("|---|---|---|---|---|---|\n");
-  for (const Row& r : {floor, inproc, dist, dist_pin, dist_mon, dist_stopped}) {
+  for (const Row& r : {floor, inproc, dist, dist_udp, dist_pin, dist_mon, dist_stopped}) {
     std::printf("| %s | %.0f | %.2f | %.2f | %.4f | %.1f |\n", r.name.c_str(),
                 r.wall_s > 0 ? r.steps / r.wall_s : 0.0, r.median_us, r.p99_us, r.wall_s,
                 inproc.wall_s > 0 ? r.wall_s / inproc.wall_s : 0.0);

@@ -14,11 +14,13 @@ using namespace std::chrono_literals;
 
 class Lockstep : public RunFixture {};
 
-// Two distributed runs and the in-process reference give byte-identical recordings.
+// Two distributed runs, one on each built-in transport (run1 loopback UDP, the default; run2
+// shared memory), and the in-process reference give byte-identical recordings.
 TEST_F(Lockstep, DeterministicAndEqualToInProcess) {
   init(111);
   const auto sc = write_scenario("s.yaml", two_mass_scenario(1.0));
   for (const char* run : {"run1", "run2"}) {
+    transport_ = std::string(run) == "run1" ? "udp" : "shm";
     FullRun r = start_all(sc, dir_ / run);
     expect_all_exit(r, 0);
     EXPECT_EQ(report(dir_ / run)["status"], "ok");
@@ -350,6 +352,26 @@ TEST_F(Lockstep, HungServiceIsNamed) {
     EXPECT_EQ(*q->exit_code(), 4);  // aborted by the supervisor
   }
   r.airframe->signal(SIGCONT);
+}
+
+// SIGHUP (a closed terminal) to a monitor: it flushes its recording and exits 130; the run,
+// which does not need it, goes on and ends ok.
+TEST_F(Lockstep, HungUpMonitorFlushesItsRecording) {
+  init(205);
+  const auto sc = write_scenario("s.yaml", two_mass_scenario(3.0, "real_time"));
+  FullRun r = start_all(sc, dir_ / "out", /*with_monitor=*/false);
+  auto mon = start("monitor", {"--name", "hup", "--out", (dir_ / "hup").string()}, "hup");
+  r.supervisor = start_supervisor(sc, dir_ / "out", false);
+  wait_for_rows(dir_ / "hup" / "controls.csv", 500);
+  mon->signal(SIGHUP);
+  ASSERT_TRUE(mon->wait_for(kProcessDeadline));
+  EXPECT_EQ(*mon->exit_code(), 130) << log("hup");
+  const std::string csv = read_file(dir_ / "hup" / "controls.csv");
+  EXPECT_GE(count_lines(dir_ / "hup" / "controls.csv"), 500u);
+  ASSERT_FALSE(csv.empty());
+  EXPECT_EQ(csv.back(), '\n') << "the last row is cut";
+  expect_all_exit(r, 0);
+  EXPECT_EQ(report(dir_ / "out")["status"], "ok");
 }
 
 // SIGINT to the supervisor ends the run cleanly: exit 130, services abort by themselves.

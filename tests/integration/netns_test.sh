@@ -153,8 +153,8 @@ retry_secure_startup() {
   for p in "$@"; do wait_exit "$p" 30; done
   mv "$work/$name" "$work/$name-startup-failed-$attempt"
 }
-# run_local NAME SCENARIO [ARGS...]: every process on one host on shared memory, as
-# deploy/run.sh does; the run folder is WORK/NAME
+# run_local NAME SCENARIO [ARGS...]: every process on one host, the services on shared memory
+# (--transport shm; the monitor on loopback UDP, as always); the run folder is WORK/NAME
 # Shared memory is not separated by network namespaces: each mode's local runs take a domain of
 # their own, so that netns tests running side by side (ctest -j2) cannot meet. Seen with domain 0
 # for all: a local run's supervisor never saw its controls service for 15 s, 2026-12-16.
@@ -169,10 +169,10 @@ run_local() {
   for attempt in 1 2 3; do
     lp=()
     for s in rotor airframe controls; do
-      start_on loc "$name-$s" "$bin/heliflex-$s" "${c[@]}" --wait-config-s $deadline_s; lp+=($last_pid)
+      start_on loc "$name-$s" "$bin/heliflex-$s" "${c[@]}" --transport shm --wait-config-s $deadline_s; lp+=($last_pid)
     done
     start_on loc "$name-monitor" "$bin/heliflex-monitor" "${c[@]}" --out "$work/$name" --wait-s $deadline_s; lp+=($last_pid)
-    start_on loc "$name-supervisor" "$bin/heliflex-supervisor" "${c[@]}" --scenario "$scen" \
+    start_on loc "$name-supervisor" "$bin/heliflex-supervisor" "${c[@]}" --transport shm --scenario "$scen" \
       --out "$work/$name" --require-monitor; sp=$last_pid
     wait_exit "$sp" 90
     [ "$code" = 0 ] && break

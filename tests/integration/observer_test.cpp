@@ -208,6 +208,9 @@ TEST_P(FaultExit, EveryProcessGoneWithinTwoSeconds) {
   EXPECT_GE(count_lines(dir_ / "out" / "controls.csv"), 300u) << "recording lost";
   EXPECT_TRUE(std::filesystem::exists(dir_ / "out" / "run_summary.csv") ||
               what == "supervisor-kill");
+  if (HasFailure())
+    for (const char* p : {"supervisor", "monitor", "rotor", "controls"})
+      std::printf("--- %s.log\n%s", p, log(p).c_str());
 }
 
 INSTANTIATE_TEST_SUITE_P(Faults, FaultExit,

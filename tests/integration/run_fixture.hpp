@@ -67,7 +67,7 @@ class RunFixture : public ::testing::Test {
   void TearDown() override { remove_stale_shm(domain_); }
 
   // domain: unique per test so that ctest can run tests in parallel without crosstalk.
-  void init(int domain, const std::string& transport = "shm") {
+  void init(int domain, const std::string& transport = "udp") {
     domain_ = domain;
     transport_ = transport;
     const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
@@ -175,7 +175,7 @@ class RunFixture : public ::testing::Test {
   std::string log(const std::string& name) { return read_file(dir_ / (name + ".log")); }
 
   int domain_ = -1;  // set by init()
-  std::string transport_ = "shm";
+  std::string transport_ = "udp";
   std::filesystem::path security_dir_;  // non-empty: every service starts with --security
   std::filesystem::path dir_;
 };

@@ -62,9 +62,12 @@ enum class QosClass {
 };
 
 struct DdsOptions {
-  int domain_id = 0;              // 0..232
-  std::string profile_file;       // Fast DDS XML profile; "" = built-in local profile
-  std::string transport = "shm";  // built-in profile only: shm (+ loopback UDP) or udp (loopback)
+  int domain_id = 0;         // 0..232
+  std::string profile_file;  // Fast DDS XML profile; "" = built-in local profile
+  // Built-in profile only: udp (loopback) or shm (shared memory + loopback UDP). UDP is the
+  // default: with Fast DDS 2.9.1's shared memory, a process frozen while it held a port's lock
+  // stalls every process that sends to it for 1 s per message (docs/DESIGN.md §3).
+  std::string transport = "udp";
   // DDS Security (deploy/README.md "Security"): folder made by deploy/security/make-certs.sh; "" =
   // off.
   std::string security_dir;

@@ -28,7 +28,7 @@ struct RunOptions {
   int domain = -1;                 // DDS domain 0..232; default: one from this process's id
   double deadline_s = 120;         // every process is gone by then (then killed)
   bool monitor = true;             // a heliflex-monitor records every topic into `out`
-  std::string transport = "shm";   // shm or udp, as --transport
+  std::string transport = "udp";   // udp or shm, as --transport (udp: the programs' default)
   std::filesystem::path bin_dir;   // default: the installed programs, lib/../bin of this library
   // More arguments per program ("rotor", "airframe", "controls", "monitor", "supervisor").
   std::map<std::string, std::vector<std::string>> extra_args;
