@@ -1,6 +1,8 @@
-# heliflex_core: pure model-side code (no DDS): config, models, harness, recording, reports.
+# heliflex_core: what every part shares, without DDS and without models: configuration files,
+# the message structs and model interfaces' inputs, recording, reports. The models, the
+# in-process harness and the DDS shells that run models are in services/.
 add_library(heliflex_core
-  yaml_fields.cpp scenario.cpp control_schedule.cpp two_mass.cpp recorder.cpp recorder_hdf5.cpp
+  yaml_fields.cpp scenario.cpp control_schedule.cpp recorder.cpp recorder_hdf5.cpp
   report.cpp
   atmosphere.cpp build_id.cpp schema.cpp config_schemas.cpp
   data_dir.cpp shm_files.cpp gnuplot.cpp)
@@ -19,11 +21,12 @@ target_link_libraries(heliflex_core PUBLIC yaml-cpp spdlog::spdlog nlohmann_json
 set_target_properties(heliflex_core PROPERTIES EXPORT_NAME core)
 target_compile_options(heliflex_core PRIVATE ${HELIFLEX_WARNINGS})
 
-# heliflex_dds: participant, QoS, typed endpoints, service shells.
-add_library(heliflex_dds dds/node.cpp dds/convert.cpp dds/service_base.cpp dds/role_service.cpp)
+# heliflex_dds: participant, QoS, typed endpoints, status and peers (no model: the service
+# shells that run models are heliflex_shell in services/).
+add_library(heliflex_dds dds/node.cpp dds/service_base.cpp)
 target_include_directories(heliflex_dds PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/dds)
 # OpenSSL (libssl-dev, already a dependency of Fast DDS security): certificates are checked
 # before Fast DDS sees them, so that a refusal names the file and the reason.
 find_package(OpenSSL REQUIRED)
-target_link_libraries(heliflex_dds PUBLIC heliflex_models heliflex_idl CLI11::CLI11 PRIVATE OpenSSL::Crypto)
+target_link_libraries(heliflex_dds PUBLIC heliflex_core heliflex_idl CLI11::CLI11 PRIVATE OpenSSL::Crypto)
 target_compile_options(heliflex_dds PRIVATE ${HELIFLEX_WARNINGS})

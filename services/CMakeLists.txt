@@ -3,15 +3,21 @@ add_subdirectory(airframe)
 
 # heliflex_models: the model of each role for a scenario (models.hpp) and the in-process
 # harness; links every model library.
-add_library(heliflex_models models/models.cpp models/harness.cpp models/trim.cpp models/trim_report.cpp models/pilot_controls.cpp models/config_check.cpp)
+add_library(heliflex_models models/models.cpp models/harness.cpp models/trim.cpp models/trim_report.cpp models/pilot_controls.cpp models/config_check.cpp models/two_mass.cpp)
 target_link_libraries(heliflex_models PUBLIC heliflex_core heliflex_rotor_model heliflex_airframe_model)
 target_include_directories(heliflex_models PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/models> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 set_target_properties(heliflex_models PROPERTIES EXPORT_NAME models)
 target_compile_options(heliflex_models PRIVATE ${HELIFLEX_WARNINGS})
+# heliflex_shell: the DDS shells that run the models (the role service of rotor, airframe and
+# controls, and the conversions between the model structs and the IDL types).
+add_library(heliflex_shell shell/convert.cpp shell/role_service.cpp)
+target_include_directories(heliflex_shell PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/shell)
+target_link_libraries(heliflex_shell PUBLIC heliflex_dds heliflex_models)
+target_compile_options(heliflex_shell PRIVATE ${HELIFLEX_WARNINGS})
 foreach(svc supervisor controls monitor)
   add_executable(heliflex-${svc} ${svc}/main.cpp)
-  target_link_libraries(heliflex-${svc} PRIVATE heliflex_dds)
+  target_link_libraries(heliflex-${svc} PRIVATE heliflex_shell)
   target_compile_options(heliflex-${svc} PRIVATE ${HELIFLEX_WARNINGS})
 endforeach()
 add_executable(heliflex-sim sim/main.cpp)
@@ -28,5 +34,5 @@ target_link_libraries(heliflex_stick PUBLIC heliflex_models SDL2::SDL2)
 target_include_directories(heliflex_stick PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/stick)
 target_compile_options(heliflex_stick PRIVATE ${HELIFLEX_WARNINGS})
 add_executable(heliflex-stick stick/main.cpp)
-target_link_libraries(heliflex-stick PRIVATE heliflex_stick heliflex_dds)
+target_link_libraries(heliflex-stick PRIVATE heliflex_stick heliflex_shell)
 target_compile_options(heliflex-stick PRIVATE ${HELIFLEX_WARNINGS})

@@ -38,7 +38,7 @@ function(heliflex_process_tests target)
   target_compile_definitions(${target} PRIVATE
     HELIFLEX_BIN_DIR="${CMAKE_BINARY_DIR}/bin" HELIFLEX_TEST_TMP="${HELIFLEX_TEST_TMP}"
     HELIFLEX_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-  target_link_libraries(${target} PRIVATE heliflex_dds heliflex_testing GTest::gtest_main
+  target_link_libraries(${target} PRIVATE heliflex_shell heliflex_testing GTest::gtest_main
     nlohmann_json::nlohmann_json)
   target_compile_options(${target} PRIVATE ${HELIFLEX_WARNINGS})
   add_dependencies(${target} heliflex-supervisor heliflex-rotor heliflex-airframe
@@ -125,6 +125,11 @@ add_test(NAME install.consumer
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer_test.sh ${CMAKE_BINARY_DIR}
     ${CMAKE_CURRENT_SOURCE_DIR}/consumer ${HELIFLEX_TEST_TMP}/install.consumer 202)
 set_tests_properties(install.consumer PROPERTIES LABELS integration TIMEOUT 400)
+
+# The layering: common/ includes and links nothing of services/.
+add_test(NAME structure.common_independent
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/structure/common_independent_test.sh ${CMAKE_SOURCE_DIR})
+set_tests_properties(structure.common_independent PROPERTIES LABELS unit)
 endif()
 
 if(HELIFLEX_BUILD_BENCHMARKS)
@@ -147,7 +152,7 @@ target_link_libraries(dds_pingpong_bench PRIVATE heliflex_dds)
 target_compile_options(dds_pingpong_bench PRIVATE ${HELIFLEX_WARNINGS})
 
 add_executable(pilot_latency_bench bench/pilot_latency_bench.cpp)
-target_link_libraries(pilot_latency_bench PRIVATE heliflex_dds)
+target_link_libraries(pilot_latency_bench PRIVATE heliflex_shell)
 target_compile_options(pilot_latency_bench PRIVATE ${HELIFLEX_WARNINGS})
 
 add_executable(modes_bench bench/modes_bench.cpp)

@@ -1,4 +1,4 @@
-// The model of each lockstep role for a scenario (common/heliflex/models.hpp): the two-mass
+// The model of each lockstep role for a scenario (heliflex/models.hpp): the two-mass
 // verification system, or the Bo 105 (elastic rotor, rigid-body airframe, scheduled controls).
 #include "heliflex/models.hpp"
 

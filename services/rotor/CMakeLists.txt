@@ -11,7 +11,7 @@ target_link_libraries(heliflex_rotor_model PUBLIC heliflex_core Eigen3::Eigen)
 target_compile_options(heliflex_rotor_model PRIVATE ${HELIFLEX_WARNINGS})
 
 add_executable(heliflex-rotor main.cpp)
-target_link_libraries(heliflex-rotor PRIVATE heliflex_dds heliflex_rotor_model)
+target_link_libraries(heliflex-rotor PRIVATE heliflex_shell heliflex_rotor_model)
 target_compile_options(heliflex-rotor PRIVATE ${HELIFLEX_WARNINGS})
 
 add_executable(heliflex-modes modes_main.cpp)

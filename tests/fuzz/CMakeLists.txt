@@ -17,12 +17,12 @@ set(SAN -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined -g -
 add_library(parsers STATIC
   ${SRC}/common/yaml_fields.cpp ${SRC}/common/schema.cpp ${SRC}/common/config_schemas.cpp
   ${SRC}/common/scenario.cpp ${SRC}/common/control_schedule.cpp
-  ${SRC}/common/two_mass.cpp
+  ${SRC}/services/models/two_mass.cpp
   ${SRC}/services/rotor/model/blade.cpp ${SRC}/services/rotor/model/airfoil_table.cpp
   ${SRC}/services/airframe/model/aircraft_file.cpp ${SRC}/services/airframe/model/airframe.cpp)
 target_compile_options(parsers PRIVATE -fsanitize=fuzzer-no-link,address,undefined
   -fno-sanitize-recover=undefined -g -O1)
-target_include_directories(parsers PUBLIC ${SRC}/common ${SRC}/services/rotor/model
+target_include_directories(parsers PUBLIC ${SRC}/common ${SRC}/services/models ${SRC}/services/rotor/model
   ${SRC}/services/airframe/model)
 target_link_libraries(parsers PUBLIC yaml-cpp spdlog::spdlog Eigen3::Eigen nlohmann_json::nlohmann_json)
 foreach(t scenario blade aircraft c81)

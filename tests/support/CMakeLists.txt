@@ -11,5 +11,5 @@ set_target_properties(heliflex_testing PROPERTIES EXPORT_NAME testing)
 # heliflex-probe: a participant for tests: joins a domain, reads or injects samples, checks
 # security (the security and input-rejection tests; installed for your own).
 add_executable(heliflex-probe probe_main.cpp)
-target_link_libraries(heliflex-probe PRIVATE heliflex_dds nlohmann_json::nlohmann_json)
+target_link_libraries(heliflex-probe PRIVATE heliflex_shell nlohmann_json::nlohmann_json)
 target_compile_options(heliflex-probe PRIVATE ${HELIFLEX_WARNINGS})

@@ -7,7 +7,7 @@
 #include <memory>
 
 #include "heliflex/airframe/airframe.hpp"
-#include "heliflex/models.hpp"
+#include "heliflex/roles.hpp"
 
 namespace heliflex::airframe {
 

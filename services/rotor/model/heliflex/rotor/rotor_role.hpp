@@ -14,7 +14,7 @@
 #include <string>
 #include <vector>
 
-#include "heliflex/models.hpp"
+#include "heliflex/roles.hpp"
 #include "heliflex/rotor/peters_he.hpp"
 #include "heliflex/rotor/uniform_inflow.hpp"
 #include "heliflex/rotor/wake_curvature.hpp"

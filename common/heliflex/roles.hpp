@@ -1,4 +1,6 @@
-// The three stepped roles of a run and their data dependencies (docs/DESIGN.md §3):
+// The three stepped roles of a run: the interfaces every model of a role implements (the rotor
+// and airframe model libraries, the two-mass system) and the shells call. Their data
+// dependencies (docs/DESIGN.md §3):
 //
 //   controls(k)  = Controls.inputs(k, t_k)                      no inputs from other models
 //                  (with controls.scas: and airframe(k), for rate feedback)
@@ -54,10 +56,5 @@ class AirframeModel {
   virtual AirframeSample step(const ControlSample& controls, const RotorLoadsSample& loads,
                               std::int64_t k, double t, double dt) = 0;
 };
-
-// Builds the model of each role for a scenario; throws ConfigError for a bad scenario.
-std::unique_ptr<ControlsModel> make_controls_model(const Scenario& s);
-std::unique_ptr<RotorModel> make_rotor_model(const Scenario& s);
-std::unique_ptr<AirframeModel> make_airframe_model(const Scenario& s);
 
 }  // namespace heliflex

@@ -4,7 +4,7 @@
 // lockstep, the in-process harness and a networked deployment can be checked against a system
 // whose exact solution is known (two_mass_exact). Scenario: `system: verification_two_mass`.
 //
-// Coupling (the same Gauss-Seidel order as the helicopter, models.hpp): at step k the rotor role
+// Coupling (the same Gauss-Seidel order as the helicopter, roles.hpp): at step k the rotor role
 // computes the spring force f_k = k (x2 - x1) on mass 1 from airframe(k), advances mass 2 with
 // -f_k held; the airframe role advances mass 1 with f_k + F_k held. Each mass integrates its held
 // acceleration exactly over the step, so the coupled scheme converges at first order in dt.
@@ -12,7 +12,7 @@
 
 #include <array>
 
-#include "heliflex/models.hpp"
+#include "heliflex/roles.hpp"
 
 namespace heliflex {
 
