@@ -205,6 +205,11 @@ Node::Node(const DdsOptions& opt, const std::string& name) {
                                sec->governance + "; see the Fast DDS log lines above)");
     throw std::runtime_error("Fast DDS could not create the participant");
   }
+  spdlog::info("DDS domain {}: {}{}", opt.domain_id,
+               !opt.profile_file.empty() ? "profile " + opt.profile_file
+               : opt.transport == "shm"  ? std::string("shared memory and loopback UDP")
+                                         : std::string("loopback UDP"),
+               sec ? ", DDS Security on" : "");
   publisher_ = participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
   subscriber_ = participant_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
   if (!publisher_ || !subscriber_) throw std::runtime_error("cannot create publisher/subscriber");

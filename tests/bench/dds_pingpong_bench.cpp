@@ -8,6 +8,8 @@
 //
 //   dds_pingpong_bench [--round-trips N] [--domain D]     prints a table (domains D, D + 1)
 //   dds_pingpong_bench --pong waitset|listener --domain D (the echo process, started by the bench)
+#include <spdlog/spdlog.h>
+
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -146,6 +148,7 @@ Result ping(const std::string& mode, int domain, int n) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  spdlog::set_level(spdlog::level::warn);  // stdout is the table
   int n = 5000, domain = 152;
   std::string pong_mode;
   for (int i = 1; i + 1 < argc; i += 2) {

@@ -2,7 +2,9 @@
 # deploy/run.sh as a user runs it, with --realtime and --pin, on the two-mass system: the run
 # ends ok, the services say which priority they got (SCHED_FIFO as root, else the refusal), and
 # the recordings equal heliflex-sim's (with --record and --format hdf5 passed to the monitor,
-# converted back to CSV). Usage: run_sh_test.sh SOURCE_DIR DOMAIN
+# converted back to CSV). This run puts the services on shared memory (HELIFLEX_TRANSPORT=shm,
+# as run.sh's header says; the monitor stays on loopback UDP); the others use the default.
+# Usage: run_sh_test.sh SOURCE_DIR DOMAIN
 set -euo pipefail
 src="$1"
 domain="$2"
@@ -19,9 +21,15 @@ run: {dt_s: 0.001, duration_s: 0.5, pacing: real_time}
 verification: {mass1_kg: 1, mass2_kg: 2, stiffness_n_m: 400, x2_m: 0.05}
 controls: {inputs: [{control: aux0, shape: step, start_s: 0, amplitude: 10}]}
 YAML
-out="$(HELIFLEX_NO_BUILD=1 timeout 120 "$src/deploy/run.sh" "$work/s.yaml" --domain "$domain" \
-  --realtime --pin --record rotor_loads=every:5 --format hdf5 2>"$work/run.log" | tail -1)"
+out="$(HELIFLEX_NO_BUILD=1 HELIFLEX_TRANSPORT=shm timeout 120 "$src/deploy/run.sh" "$work/s.yaml" \
+  --domain "$domain" --realtime --pin --record rotor_loads=every:5 --format hdf5 2>"$work/run.log" | tail -1)"
 grep -q '"status": "ok"' "$out/report.json" || { echo "run failed:"; cat "$out/report.json"; tail -20 "$work/run.log"; exit 1; }
+for svc in rotor airframe controls supervisor; do
+  grep -q "DDS domain $domain: shared memory and loopback UDP" "$out/logs/$svc.log" ||
+    { echo "HELIFLEX_TRANSPORT=shm: $svc is not on shared memory"; cat "$out/logs/$svc.log"; exit 1; }
+done
+grep -q "DDS domain $domain: loopback UDP" "$out/logs/monitor.log" ||
+  { echo "the monitor is not on loopback UDP"; cat "$out/logs/monitor.log"; exit 1; }
 grep -q '"lateness_ms"' "$out/report.json" || { echo "no lateness_ms in report.json"; exit 1; }
 for svc in rotor airframe controls; do
   if [ "$(id -u)" = 0 ]; then
