@@ -1,5 +1,5 @@
 # heliflex_core: what every part shares, without DDS and without models: configuration files,
-# the message structs and model interfaces' inputs, recording, reports. The models, the
+# the message structs, the role interfaces the models implement (roles.hpp), recording, reports. The models, the
 # in-process harness and the DDS shells that run models are in services/.
 add_library(heliflex_core
   yaml_fields.cpp scenario.cpp control_schedule.cpp recorder.cpp recorder_hdf5.cpp

@@ -27,10 +27,15 @@ done
 shim="$bin/../lib/libheliflex_freeze_shim.so"
 [ -f "$shim" ] || { echo "frozen_peer.sh: $shim missing (build with -DHELIFLEX_BUILD_BENCHMARKS=ON)" >&2; exit 2; }
 work="$(mktemp -d /tmp/heliflex-frozen-peer.XXXXXX)"
-pids=()
+touch "$work/start"  # what /dev/shm files are newer than this, the bench made
 cleanup() {
-  for p in "${pids[@]}"; do kill -CONT "$p" 2>/dev/null || true; kill -9 "$p" 2>/dev/null || true; done
-  command -v fastdds >/dev/null && fastdds shm clean >/dev/null 2>&1 || true
+  # What the killed airframe left in /dev/shm (fastdds shm clean does not know these files):
+  # Fast DDS files made since the bench started that no live process maps.
+  local f
+  for f in /dev/shm/fastrtps_* /dev/shm/sem.fastrtps_*; do
+    [ -e "$f" ] && [ "$f" -nt "$work/start" ] || continue
+    grep -qs "$(basename "$f" | sed 's/^sem\.//')" /proc/[0-9]*/maps || rm -f "$f"
+  done
   rm -rf "$work"
 }
 trap cleanup EXIT
@@ -45,10 +50,12 @@ controls:
     - {control: aux0, shape: step, start_s: 0.0, amplitude: 10.0}
 YAML
 now() { date +%s.%N; }
-one_run() {  # TRANSPORT RUN -> "how seconds summary"
+one_run() {  # TRANSPORT RUN -> "how seconds summary"; runs in a $(...) subshell
   local t="$1" d="$work/$1-$2" others=() a
+  pids=()  # not local: the EXIT trap below reads it after the function returned
   mkdir -p "$d"
-  pids=()
+  # The subshell's own EXIT trap ends what it started (the script's trap does not see them).
+  trap 'for p in "${pids[@]}"; do kill -CONT "$p"; kill -9 "$p"; done 2>/dev/null' EXIT
   for s in rotor airframe controls; do
     if [ "$s" = airframe ]; then
       LD_PRELOAD="$shim" "$bin/heliflex-$s" --domain "$domain" --transport "$t" --wait-config-s 20 >"$d/$s.log" 2>&1 &
@@ -83,7 +90,6 @@ one_run() {  # TRANSPORT RUN -> "how seconds summary"
   done
   local gone; gone=$(echo "$(now) - $f" | bc)
   kill -CONT "$a" 2>/dev/null || true; kill -9 "$a" 2>/dev/null || true; wait 2>/dev/null || true
-  pids=()
   echo "$how $gone $([ -f "$d/out/run_summary.csv" ] && echo yes || echo no)"
 }
 echo "frozen peer: two-mass, real time, liveliness 1 s; $(date -u +%Y-%m-%dT%H:%MZ), $(nproc) CPUs"
