@@ -6,7 +6,7 @@ include(GoogleTest)
 
 add_executable(unit_tests unit/config_test.cpp unit/controls_test.cpp unit/report_test.cpp
   unit/blade_file_test.cpp unit/airfoil_table_test.cpp unit/multiblade_test.cpp
-  unit/schema_test.cpp unit/recorder_test.cpp)
+  unit/schema_test.cpp unit/recorder_test.cpp unit/state_test.cpp)
 target_link_libraries(unit_tests PRIVATE heliflex_models GTest::gtest_main)
 target_compile_definitions(unit_tests PRIVATE HELIFLEX_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 target_compile_options(unit_tests PRIVATE ${HELIFLEX_WARNINGS})

@@ -19,6 +19,17 @@ struct ControlSample {
   double theta1c = 0;           // rad, lateral cyclic
   double theta0tr = 0;          // rad, tail rotor collective
   std::array<double, 4> aux{};  // verification systems: external inputs (N)
+  bool operator==(const ControlSample&) const = default;
+  template <class V, class S>  // state_archive.hpp
+  static void fields(V& v, S& s) {
+    v("step", s.step);
+    v("t", s.t);
+    v("theta0", s.theta0);
+    v("theta1s", s.theta1s);
+    v("theta1c", s.theta1c);
+    v("theta0tr", s.theta0tr);
+    v("aux", s.aux);
+  }
 };
 
 // The pilot's controls as a stick, a cockpit or a script writes them (PilotInput topic):
@@ -44,6 +55,19 @@ struct AirframeSample {
   Vec3 euler{};                                  // rad, phi theta psi
   Vec3 velocity_dot{};                           // m/s^2
   Vec3 rates_dot{};                              // rad/s^2
+  bool operator==(const AirframeSample&) const = default;
+  template <class V, class S>  // state_archive.hpp
+  static void fields(V& v, S& s) {
+    v("step", s.step);
+    v("t", s.t);
+    v("position", s.position);
+    v("velocity", s.velocity);
+    v("rates", s.rates);
+    v("quaternion", s.quaternion);
+    v("euler", s.euler);
+    v("velocity_dot", s.velocity_dot);
+    v("rates_dot", s.rates_dot);
+  }
 };
 
 struct RotorLoadsSample {

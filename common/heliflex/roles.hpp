@@ -10,6 +10,11 @@
 // Rotor loads feed straight through from airframe(k) and controls(k); the airframe state at
 // k+1 depends on loads(k). This fixed Gauss-Seidel order makes every run deterministic, and the
 // in-process harness and the distributed services call exactly these functions in this order.
+//
+// State (docs/DESIGN.md §7): save_state writes everything a model carries from one step to the
+// next, load_state puts it back into a model built from the same scenario, after which the
+// model's steps are bit for bit those of the model that saved it. Parameters are not saved (they
+// come from the scenario); scratch that a step overwrites before reading is not saved.
 #pragma once
 
 #include <memory>
@@ -17,6 +22,7 @@
 
 #include "heliflex/messages.hpp"
 #include "heliflex/scenario.hpp"
+#include "heliflex/state_archive.hpp"
 
 namespace heliflex {
 
@@ -33,6 +39,8 @@ class ControlsModel {
   // inputs for step k: in process and over DDS alike (the controls then wait for it).
   virtual bool needs_airframe() const { return false; }
   virtual void set_airframe(const AirframeSample& /*state*/) {}
+  virtual void save_state(StateWriter& w) const = 0;
+  virtual void load_state(StateReader& r) = 0;
 };
 
 class RotorModel {
@@ -46,6 +54,8 @@ class RotorModel {
   // A rotor carried over from a trim keeps its own clock (its azimuth): the run's t = 0 is
   // its internal time `offset_s`.
   virtual void set_time_offset(double /*offset_s*/) {}
+  virtual void save_state(StateWriter& w) const = 0;
+  virtual void load_state(StateReader& r) = 0;
 };
 
 class AirframeModel {
@@ -55,6 +65,8 @@ class AirframeModel {
   // Integrates from t (step k) to t + dt with the rotor loads of step k held; returns state k+1.
   virtual AirframeSample step(const ControlSample& controls, const RotorLoadsSample& loads,
                               std::int64_t k, double t, double dt) = 0;
+  virtual void save_state(StateWriter& w) const = 0;
+  virtual void load_state(StateReader& r) = 0;
 };
 
 }  // namespace heliflex

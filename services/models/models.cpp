@@ -27,6 +27,9 @@ class ScheduledControls final : public ControlsModel {
   ControlSample inputs(std::int64_t step, double t) override {
     return evaluate_schedule(s_, step, t);
   }
+  // A function of the step and time alone.
+  void save_state(StateWriter&) const override {}
+  void load_state(StateReader&) override {}
 
  private:
   ControlSchedule s_;
@@ -46,6 +49,8 @@ class LiveControls final : public ControlsModel {
     c.t = t;
     return c;
   }
+  void save_state(StateWriter& w) const override { w("pilot_controls", current_); }
+  void load_state(StateReader& r) override { r("pilot_controls", current_); }
 
  private:
   ControlTravel travel_;
@@ -59,6 +64,8 @@ class ReplayControls final : public ControlsModel {
   ControlSample inputs(std::int64_t step, double /*t*/) override {
     return rows_.at(static_cast<std::size_t>(step));
   }
+  void save_state(StateWriter&) const override {}  // the recorded rows are read again
+  void load_state(StateReader&) override {}
 
  private:
   std::vector<ControlSample> rows_;
@@ -81,6 +88,16 @@ class ScasControls final : public ControlsModel {
     ControlSample c = inner_->inputs(step, t);
     if (engaged_) add_scas(p_, rates_, c);
     return c;
+  }
+  void save_state(StateWriter& w) const override {
+    w("scas_engaged", engaged_);
+    w("scas_rates", rates_);
+    inner_->save_state(w);
+  }
+  void load_state(StateReader& r) override {
+    r("scas_engaged", engaged_);
+    r("scas_rates", rates_);
+    inner_->load_state(r);
   }
 
  private:

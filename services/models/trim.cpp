@@ -483,6 +483,9 @@ class HeldHubAirframe final : public AirframeModel {
                       double dt) override {
     return at(k + 1, t + dt);
   }
+  // Held: nothing carries from one step to the next.
+  void save_state(StateWriter&) const override {}
+  void load_state(StateReader&) override {}
 
  private:
   AirframeSample at(std::int64_t k, double t) const {

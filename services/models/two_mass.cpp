@@ -73,6 +73,14 @@ class TwoMassRotor final : public RotorModel {
     out.state.modal_states[1] = v2_;
     advance_held(x2_, v2_, -f / p_.mass2_kg, dt);
   }
+  void save_state(StateWriter& w) const override {
+    w("x2", x2_);
+    w("v2", v2_);
+  }
+  void load_state(StateReader& r) override {
+    r("x2", x2_);
+    r("v2", v2_);
+  }
 
  private:
   TwoMassParams p_;
@@ -98,6 +106,8 @@ class TwoMassAirframe final : public AirframeModel {
     s_.t = t + dt;
     return s_;
   }
+  void save_state(StateWriter& w) const override { w("mass1", s_); }
+  void load_state(StateReader& r) override { r("mass1", s_); }
 
  private:
   TwoMassParams p_;

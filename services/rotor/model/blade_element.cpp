@@ -1,6 +1,7 @@
 #include "heliflex/rotor/blade_element.hpp"
 
 #include <cmath>
+#include <stdexcept>
 
 namespace heliflex::rotor {
 
@@ -92,6 +93,12 @@ void UnsteadyAerodynamics::element_loads(const AeroElementInput& in, Vec3& force
       lb_.step(si, state_[static_cast<std::size_t>(in.blade * elements_ + in.element)]);
   section_loads(ef, rho_, in.chord_m, c.cl, c.cd, c.cm, force_b, moment_b);
   add_power(ef, force_b, in.width_m, power_);
+}
+
+void UnsteadyAerodynamics::set_state(const std::vector<LeishmanBeddoesState>& s) {
+  if (s.size() != state_.size())
+    throw std::invalid_argument("UnsteadyAerodynamics::set_state: another number of elements");
+  state_ = s;
 }
 
 }  // namespace heliflex::rotor

@@ -83,6 +83,26 @@ void ElasticRotor::set_state(int blade, const Eigen::VectorXd& q, const Eigen::V
   last_forcing_[b].setZero();
 }
 
+ElasticRotor::State ElasticRotor::state() const {
+  State s;
+  for (const auto& r : response_) s.response.push_back(r.state());
+  s.last_forcing = last_forcing_;
+  for (const auto& d : fd_) s.differences.push_back(d.state());
+  return s;
+}
+
+void ElasticRotor::set_state(const State& s) {
+  if (s.response.size() != response_.size() || s.last_forcing.size() != last_forcing_.size() ||
+      s.differences.size() != fd_.size())
+    throw std::invalid_argument("ElasticRotor::set_state: state of another rotor");
+  for (std::size_t b = 0; b < last_forcing_.size(); ++b)
+    if (s.last_forcing[b].size() != last_forcing_[b].size())
+      throw std::invalid_argument("ElasticRotor::set_state: state of another rotor");
+  for (std::size_t b = 0; b < response_.size(); ++b) response_[b].set_state(s.response[b]);
+  last_forcing_ = s.last_forcing;
+  for (std::size_t b = 0; b < fd_.size(); ++b) fd_[b].set_state(s.differences[b]);
+}
+
 ElementMotionInput ElasticRotor::motion_base(Angle azimuth, const Mat3& A, double r_m) const {
   ElementMotionInput m;
   m.azimuth = azimuth;

@@ -1,9 +1,20 @@
 #include "heliflex/rotor/finite_difference.hpp"
 
+#include <stdexcept>
+
 namespace heliflex::rotor {
 
 BackwardDifferences::BackwardDifferences(int size, double h) : h_(h) {
   for (auto& v : ring_) v = Eigen::VectorXd::Zero(size);
+}
+
+void BackwardDifferences::set_state(const State& s) {
+  bool ok = s.head >= 0 && s.head < 7 && s.count >= 0;
+  for (std::size_t i = 0; i < ring_.size(); ++i) ok = ok && s.ring[i].size() == ring_[i].size();
+  if (!ok) throw std::invalid_argument("BackwardDifferences::set_state: state of another size");
+  ring_ = s.ring;
+  head_ = s.head;
+  count_ = s.count;
 }
 
 void BackwardDifferences::push(const Eigen::VectorXd& w) {

@@ -71,6 +71,19 @@ void ModalResponse::reset(const Eigen::VectorXd& q, const Eigen::VectorXd& q_dot
   count_ = 0;
 }
 
+void ModalResponse::set_state(const State& s) {
+  const auto n = static_cast<Eigen::Index>(size());
+  bool ok = s.q.size() == n && s.q_dot.size() == n && s.head >= 0 && s.head < 5 && s.count >= 0 &&
+            s.count <= 5;
+  for (const auto& h : s.history) ok = ok && h.size() == n;
+  if (!ok) throw std::invalid_argument("ModalResponse::set_state: state of another size");
+  q_ = s.q;
+  qd_ = s.q_dot;
+  history_ = s.history;
+  head_ = s.head;
+  count_ = s.count;
+}
+
 void ModalResponse::prime_history(const std::vector<Eigen::VectorXd>& past) {
   const int n = std::min<int>(4, static_cast<int>(past.size()));
   // Oldest first, so that the ring ends with Q(t - h) as the newest entry.

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <stdexcept>
 
 namespace heliflex::rotor {
 
@@ -115,6 +116,8 @@ PetersHeInflow::PetersHeInflow(double R, double omega, double rho, int max_m, in
   a_(0) = lambda0 / std::sqrt(3.0);
   tau_c_.resize(nc), rhs_c_.resize(nc), Mc_.resize(nc);
   tau_s_.resize(ns), rhs_s_.resize(ns), Ms_.resize(ns);
+  prev_tau_c_ = Eigen::VectorXd::Zero(nc);  // sized here so that a state has one size
+  prev_tau_s_ = Eigen::VectorXd::Zero(ns);
   for (Eigen::Index i = 0; i < nc; ++i) Mc_(i) = 2.0 / std::numbers::pi * H(cos_[i].m, cos_[i].n);
   for (Eigen::Index i = 0; i < ns; ++i) Ms_(i) = 2.0 / std::numbers::pi * H(sin_[i].m, sin_[i].n);
   Lc_.resize(nc, nc), Lc_inv_.resize(nc, nc), Ac_.resize(nc, nc);
@@ -145,6 +148,46 @@ void PetersHeInflow::build_L(double X) {
   Lc_inv_ = Lc_.inverse();
   if (Ls_.size() > 0) Ls_inv_ = Ls_.inverse();
   X_ = X;
+}
+
+void PetersHeInflow::factorise(double vt, double v, double odt) {
+  Ac_ = Lc_inv_;
+  Ac_.row(0) *= vt;
+  for (Eigen::Index i = 1; i < Ac_.rows(); ++i) Ac_.row(i) *= v;
+  Ac_.diagonal() += Mc_ * odt;
+  lu_c_.compute(Ac_);
+  if (As_.size() > 0) {
+    As_ = v * Ls_inv_;
+    As_.diagonal() += Ms_ * odt;
+    lu_s_.compute(As_);
+  }
+  vt_ = vt, v_ = v, odt_ = odt;
+}
+
+PetersHeInflow::State PetersHeInflow::state() const {
+  return {a_,  b_, prev_tau_c_, prev_tau_s_, have_prev_tau_, X_,
+          vt_, v_, odt_,        psi_wind_,   lambda_mean_};
+}
+
+void PetersHeInflow::set_state(const State& s) {
+  if (s.alpha.size() != a_.size() || s.beta.size() != b_.size() ||
+      s.prev_tau_c.size() != a_.size() || s.prev_tau_s.size() != b_.size())
+    throw std::invalid_argument("PetersHeInflow::set_state: state of another model");
+  a_ = s.alpha;
+  b_ = s.beta;
+  prev_tau_c_ = s.prev_tau_c;
+  prev_tau_s_ = s.prev_tau_s;
+  have_prev_tau_ = s.have_prev_tau;
+  psi_wind_ = s.psi_wind;
+  lambda_mean_ = s.lambda_mean;
+  // The matrices and their factorisation are functions of (X, vt, v, odt): rebuilt as they were.
+  build_L(s.X);
+  if (s.odt > 0)
+    factorise(s.vt, s.v, s.odt);
+  else
+    vt_ = s.vt, v_ = s.v, odt_ = s.odt;
+  passage_dt_ = -1;                                        // recomputed from dt
+  cached_psi_ = std::numeric_limits<double>::quiet_NaN();  // of the old states
 }
 
 double PetersHeInflow::lambda0() const {
@@ -249,19 +292,8 @@ void PetersHeInflow::advance(const Vec3& u, const std::vector<double>& thrust,
   const double odt = 1.0 / (omega_ * dt);
   const bool new_L = std::abs(X - X_) > 1e-3;
   if (new_L) build_L(X);
-  if (new_L || std::abs(vt - vt_) > 2e-3 * vt || std::abs(v - v_) > 2e-3 * v || odt != odt_) {
-    Ac_ = Lc_inv_;
-    Ac_.row(0) *= vt;
-    for (Eigen::Index i = 1; i < Ac_.rows(); ++i) Ac_.row(i) *= v;
-    Ac_.diagonal() += Mc_ * odt;
-    lu_c_.compute(Ac_);
-    if (As_.size() > 0) {
-      As_ = v * Ls_inv_;
-      As_.diagonal() += Ms_ * odt;
-      lu_s_.compute(As_);
-    }
-    vt_ = vt, v_ = v, odt_ = odt;
-  }
+  if (new_L || std::abs(vt - vt_) > 2e-3 * vt || std::abs(v - v_) > 2e-3 * v || odt != odt_)
+    factorise(vt, v, odt);
   // The forcing is the mean of this step's and the last step's pressure coefficients (the
   // trapezoidal value half a step back): the loads and the inflow are coupled explicitly (the
   // loads of a step drive the inflow of the next), and with 6 modes per DOF and the 47/62-state

@@ -2,6 +2,7 @@
 
 #include <filesystem>
 #include <numbers>
+#include <stdexcept>
 
 #include "heliflex/eigen_arrays.hpp"
 #include "heliflex/errors.hpp"
@@ -155,6 +156,35 @@ void RotorRole::step(const heliflex::ControlSample& c, const heliflex::AirframeS
   }
   const Eigen::VectorXd& q = rotor_.generalized_coordinates(0);
   for (Eigen::Index i = 0; i < q.size(); ++i) S.modal_states[static_cast<std::size_t>(i)] = q(i);
+}
+
+RotorRole::State RotorRole::state() const {
+  State s;
+  s.blades = rotor_.state();
+  if (unsteady_) s.sections = unsteady_->state();
+  s.uniform_inflow = inflow_.state();
+  if (peters_he_) s.peters_he.push_back(peters_he_->state());
+  if (curvature_) s.wake_curvature.push_back(curvature_->state());
+  s.time_offset = time_offset_;
+  return s;
+}
+
+void RotorRole::set_state(const State& s) {
+  if (s.sections.empty() != !unsteady_ || s.peters_he.size() != (peters_he_ ? 1u : 0u) ||
+      s.wake_curvature.size() != (curvature_ ? 1u : 0u))
+    throw std::invalid_argument("RotorRole::set_state: the state of another fidelity");
+  rotor_.set_state(s.blades);
+  if (unsteady_) unsteady_->set_state(s.sections);
+  inflow_.set_state(s.uniform_inflow);
+  if (peters_he_) peters_he_->set_state(s.peters_he[0]);
+  if (curvature_) curvature_->set_state(s.wake_curvature[0]);
+  time_offset_ = s.time_offset;
+}
+
+void RotorRole::load_state(StateReader& r) {
+  State s = state();  // this rotor's sizes: the reader refuses any other
+  r("rotor", s);
+  set_state(s);
 }
 
 }  // namespace heliflex::rotor

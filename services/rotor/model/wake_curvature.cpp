@@ -104,4 +104,16 @@ void WakeCurvature::advance(const Vec3& u, const Vec3& w, double beta1c, double 
   cached_psi_ = std::numeric_limits<double>::quiet_NaN();
 }
 
+void WakeCurvature::set_state(const State& s) {
+  kappa_c_ = s.kappa_c;
+  kappa_s_ = s.kappa_s;
+  kr_ = s.kr;
+  prev_beta1c_ = s.prev_beta1c;
+  prev_beta1s_ = s.prev_beta1s;
+  have_prev_beta_ = s.have_prev_beta;
+  wind_azimuth_ = s.wind_azimuth;
+  delta_ = s.delta;
+  cached_psi_ = std::numeric_limits<double>::quiet_NaN();  // the cache is of the old state
+}
+
 }  // namespace heliflex::rotor

@@ -80,6 +80,18 @@ struct AirframeState {
   Vec3 rates = Vec3::Zero();     // rad/s, p q r
   Eigen::Quaterniond attitude = Eigen::Quaterniond::Identity();  // rotates fus -> earth
   double tail_inflow = 0.05;  // tail rotor induced inflow ratio lambda_i (uniform state)
+  bool operator==(const AirframeState& o) const {
+    return position == o.position && velocity == o.velocity && rates == o.rates &&
+           attitude.coeffs() == o.attitude.coeffs() && tail_inflow == o.tail_inflow;
+  }
+  template <class V, class S>  // heliflex/state_archive.hpp
+  static void fields(V& v, S& s) {
+    v("position", s.position);
+    v("velocity", s.velocity);
+    v("rates", s.rates);
+    v("attitude", s.attitude);
+    v("tail_inflow", s.tail_inflow);
+  }
 };
 
 struct AirframeInputs {

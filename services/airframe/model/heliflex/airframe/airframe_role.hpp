@@ -19,6 +19,9 @@ class RigidBodyAirframe final : public heliflex::AirframeModel {
                                 const heliflex::RotorLoadsSample& loads, std::int64_t k, double t,
                                 double dt) override;
   const AirframeState& state() const { return state_; }
+  void set_state(const AirframeState& s) { state_ = s; }
+  void save_state(StateWriter& w) const override { w("airframe", state_); }
+  void load_state(StateReader& r) override { r("airframe", state_); }
 
  private:
   heliflex::AirframeSample sample(std::int64_t step, double t, const AirframeInputs& in) const;

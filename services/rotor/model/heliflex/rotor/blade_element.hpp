@@ -60,6 +60,9 @@ class UnsteadyAerodynamics final : public Aerodynamics {
   void set_inflow(const InducedVelocity* inflow) { inflow_ = inflow; }
   void element_loads(const AeroElementInput& in, Vec3& force_b, Vec3& moment_b) override;
   const LeishmanBeddoes& model() const { return lb_; }
+  // Every element's state, blade-major (the power split is taken every step: not state).
+  const std::vector<LeishmanBeddoesState>& state() const { return state_; }
+  void set_state(const std::vector<LeishmanBeddoesState>& s);  // std::invalid_argument if resized
 
  private:
   LeishmanBeddoes lb_;

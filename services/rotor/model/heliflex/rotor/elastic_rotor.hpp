@@ -124,8 +124,25 @@ class ElasticRotor {
   const std::vector<double>& element_radii() const { return r_; }       // m
   const std::vector<double>& element_widths() const { return width_; }  // m
   const RotorConfig& config() const { return cfg_; }
-  // Sets a blade's modal state (restart, test fixture); forcing history restarts.
+  // Sets a blade's modal state (test fixture); its forcing history restarts.
   void set_state(int blade, const Eigen::VectorXd& q, const Eigen::VectorXd& q_dot);
+  // All that carries from one step to the next, per blade: the modal response with its forcing
+  // history, the last forcing (the accelerations of the next step) and, with
+  // backward_difference_rates, the past samples of Eqs. 47-48.
+  struct State {
+    std::vector<ModalResponse::State> response;
+    std::vector<Eigen::VectorXd> last_forcing;
+    std::vector<BackwardDifferences::State> differences;
+    bool operator==(const State&) const = default;
+    template <class V, class S>
+    static void fields(V& v, S& s) {
+      v("response", s.response);
+      v("last_forcing", s.last_forcing);
+      v("differences", s.differences);
+    }
+  };
+  State state() const;
+  void set_state(const State& s);  // std::invalid_argument for another rotor's
   const Eigen::VectorXd& generalized_velocities(int blade) const {
     return response_[static_cast<std::size_t>(blade)].q_dot();
   }

@@ -16,6 +16,7 @@
 
 #include <Eigen/Dense>
 #include <array>
+#include <cstdint>
 
 namespace heliflex::rotor {
 
@@ -30,11 +31,26 @@ class BackwardDifferences {
   void second_derivative(Eigen::VectorXd& out) const;      // Eq. 48 at t
   const Eigen::VectorXd& sample(int age) const;            // age 0 = w(t+h), 1 = w(t), ...
 
+  struct State {  // the samples as they are in the ring
+    std::array<Eigen::VectorXd, 7> ring;
+    int head = 0;
+    std::int64_t count = 0;
+    bool operator==(const State&) const = default;
+    template <class V, class S>
+    static void fields(V& v, S& s) {
+      v("ring", s.ring);
+      v("head", s.head);
+      v("count", s.count);
+    }
+  };
+  State state() const { return {ring_, head_, count_}; }
+  void set_state(const State& s);  // std::invalid_argument for another size
+
  private:
   double h_;
   std::array<Eigen::VectorXd, 7> ring_;
   int head_ = 0;  // index of the newest sample
-  long count_ = 0;
+  std::int64_t count_ = 0;
 };
 
 }  // namespace heliflex::rotor

@@ -81,6 +81,26 @@ struct LeishmanBeddoesState {
   double cn_v = 0, c_v = 0;              // vortex normal force; previous vortex increment
   double tau_v = 0;                      // vortex time (semichords), 0 = no vortex
   bool vortex_shed = false;              // vortex passed the trailing edge (no new accumulation)
+  bool operator==(const LeishmanBeddoesState&) const = default;
+  template <class V, class S>
+  static void fields(V& v, S& s) {
+    v("started", s.started);
+    v("alpha", s.alpha);
+    v("q", s.q);
+    v("alpha34", s.alpha34);
+    v("X", s.X);
+    v("Y", s.Y);
+    v("I_alpha", s.I_alpha);
+    v("I_q", s.I_q);
+    v("Dp", s.Dp);
+    v("cn_p", s.cn_p);
+    v("Df", s.Df);
+    v("f_prime", s.f_prime);
+    v("cn_v", s.cn_v);
+    v("c_v", s.c_v);
+    v("tau_v", s.tau_v);
+    v("vortex_shed", s.vortex_shed);
+  }
 };
 
 struct SectionInput {

@@ -33,6 +33,26 @@ class ModalResponse {
   const Eigen::VectorXd& q() const { return q_; }
   const Eigen::VectorXd& q_dot() const { return qd_; }
 
+  // What carries from one step to the next: the modal state and the forcing history (its ring
+  // as it is, so that a restored response sums the same terms in the same order).
+  struct State {
+    Eigen::VectorXd q, q_dot;
+    std::array<Eigen::VectorXd, 5> history;  // Q(t), Q(t-h), ... from `head` backwards
+    int head = 0, count = 0;
+    bool operator==(const State&) const = default;
+    template <class V, class S>
+    static void fields(V& v, S& s) {
+      v("q", s.q);
+      v("q_dot", s.q_dot);
+      v("history", s.history);
+      v("head", s.head);
+      v("count", s.count);
+    }
+  };
+  State state() const { return {q_, qd_, history_, head_, count_}; }
+  // Sizes must be this response's (std::invalid_argument otherwise).
+  void set_state(const State& s);
+
  private:
   double h_;
   Eigen::VectorXd omega_, zeta_;

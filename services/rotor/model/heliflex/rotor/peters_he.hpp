@@ -83,7 +83,35 @@ class PetersHeInflow final : public InducedVelocity {
   // Builds L^c and L^s for a skew parameter X (tests).
   void build_L(double X);
 
+  // What carries from one step to the next: the states, the last pressure coefficients (the
+  // two-step mean), the flow parameters the matrices were last built and factorised for (the
+  // matrices are refreshed only when these move: restoring rebuilds them at the same values),
+  // the downstream direction and the lagged mean inflow.
+  struct State {
+    Eigen::VectorXd alpha, beta, prev_tau_c, prev_tau_s;
+    bool have_prev_tau = false;
+    double X = 0, vt = -1, v = -1, odt = -1, psi_wind = 0, lambda_mean = -1;
+    bool operator==(const State&) const = default;
+    template <class V, class S>
+    static void fields(V& v, S& s) {
+      v("alpha", s.alpha);
+      v("beta", s.beta);
+      v("have_prev_tau", s.have_prev_tau);
+      v("prev_tau_c", s.prev_tau_c);
+      v("prev_tau_s", s.prev_tau_s);
+      v("X", s.X);
+      v("vt", s.vt);
+      v("v", s.v);
+      v("odt", s.odt);
+      v("psi_wind", s.psi_wind);
+      v("lambda_mean", s.lambda_mean);
+    }
+  };
+  State state() const;
+  void set_state(const State& s);  // std::invalid_argument for another model's
+
  private:
+  void factorise(double vt, double v, double odt);
   double induced(int element, double r_bar, double psi) const;
   double R_, omega_, rho_, tip_speed_;
   std::vector<PetersHeState> cos_, sin_;

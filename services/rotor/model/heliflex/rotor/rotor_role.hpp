@@ -75,6 +75,31 @@ class RotorRole final : public heliflex::RotorModel {
   // The wake curvature when the fidelity asks for it, else nullptr (tests, diagnostics).
   const WakeCurvature* wake_curvature() const { return curvature_ ? &*curvature_ : nullptr; }
 
+  // The rotor's state as a value: the blades, the unsteady sections, the inflow and the wake
+  // curvature (an optional part is a list of 0 or 1), and the clock's offset.
+  struct State {
+    ElasticRotor::State blades;
+    std::vector<LeishmanBeddoesState> sections;  // blade-major; empty with quasi-steady aero
+    UniformInflow::State uniform_inflow;
+    std::vector<PetersHeInflow::State> peters_he;
+    std::vector<WakeCurvature::State> wake_curvature;
+    double time_offset = 0;
+    bool operator==(const State&) const = default;
+    template <class V, class S>
+    static void fields(V& v, S& s) {
+      v("blades", s.blades);
+      v("sections", s.sections);
+      v("uniform_inflow", s.uniform_inflow);
+      v("peters_he", s.peters_he);
+      v("wake_curvature", s.wake_curvature);
+      v("time_offset", s.time_offset);
+    }
+  };
+  State state() const;
+  void set_state(const State& s);  // std::invalid_argument for another rotor's
+  void save_state(StateWriter& w) const override { w("rotor", state()); }
+  void load_state(StateReader& r) override;
+
  private:
   RotorInstallation inst_;
   RotorFidelity fid_;

@@ -8,6 +8,7 @@
 // aerodynamics issue.
 #pragma once
 
+#include <array>
 #include <utility>
 
 #include "heliflex/rotor/blade_element.hpp"
@@ -28,6 +29,26 @@ class UniformInflow final : public InducedVelocity {
   FirstHarmonicInflow first_harmonic() const;
   double thrust_coefficient(double thrust_n) const;
   double radius() const { return radius_; }  // m
+
+  struct State {
+    double lambda0 = 0, mu = 0, mu_z = 0;
+    std::array<double, 2> wind{};  // the last in-plane downstream direction
+    bool operator==(const State&) const = default;
+    template <class V, class S>
+    static void fields(V& v, S& s) {
+      v("lambda0", s.lambda0);
+      v("mu", s.mu);
+      v("mu_z", s.mu_z);
+      v("wind", s.wind);
+    }
+  };
+  State state() const { return {lambda0_, mu_, mu_z_, {wind_.first, wind_.second}}; }
+  void set_state(const State& s) {
+    lambda0_ = s.lambda0;
+    mu_ = s.mu;
+    mu_z_ = s.mu_z;
+    wind_ = {s.wind[0], s.wind[1]};
+  }
 
  private:
   double radius_, omega_, rho_, tip_speed_, lambda0_;

@@ -75,6 +75,30 @@ class WakeCurvature final : public InducedVelocity {
   double kr() const { return kr_; }
   const Vec3& distortion() const { return delta_; }  // [delta0, delta1s, delta1c]
 
+  struct State {
+    double kappa_c = 0, kappa_s = 0, kr = 0, prev_beta1c = 0, prev_beta1s = 0;
+    bool have_prev_beta = false;
+    double wind_azimuth = 0;
+    Vec3 delta = Vec3::Zero();
+    bool operator==(const State&) const = default;
+    template <class V, class S>
+    static void fields(V& v, S& s) {
+      v("kappa_c", s.kappa_c);
+      v("kappa_s", s.kappa_s);
+      v("kr", s.kr);
+      v("prev_beta1c", s.prev_beta1c);
+      v("prev_beta1s", s.prev_beta1s);
+      v("have_prev_beta", s.have_prev_beta);
+      v("wind_azimuth", s.wind_azimuth);
+      v("delta", s.delta);
+    }
+  };
+  State state() const {
+    return {kappa_c_,     kappa_s_,        kr_,           prev_beta1c_,
+            prev_beta1s_, have_prev_beta_, wind_azimuth_, delta_};
+  }
+  void set_state(const State& s);
+
  private:
   const InducedVelocity& base_;
   double R_, omega_, tip_speed_, fixed_kr_;
