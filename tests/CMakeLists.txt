@@ -47,7 +47,8 @@ function(heliflex_process_tests target)
 endfunction()
 
 heliflex_process_tests(integration_tests integration/lockstep_test.cpp
-  integration/modes_cli_test.cpp integration/trim_dds_test.cpp integration/pilot_test.cpp)
+  integration/modes_cli_test.cpp integration/trim_dds_test.cpp integration/pilot_test.cpp
+  integration/checkpoint_test.cpp)
 gtest_discover_tests(integration_tests PROPERTIES LABELS integration TIMEOUT 240)
 
 # Observers and fault exits, serial: they measure how fast every process is gone after a

@@ -12,7 +12,8 @@ HarnessResult run_in_process(const Scenario& s, Recorder* rec) {
 }
 
 HarnessResult run_in_process(const Scenario& s, Recorder* rec, ControlsModel& controls_m,
-                             RotorModel& rotor_m, AirframeModel& airframe_m) {
+                             RotorModel& rotor_m, AirframeModel& airframe_m,
+                             const HarnessStart& start, const HarnessCheckpoints& checkpoints) {
   ControlsModel* controls = &controls_m;
   RotorModel* rotor = &rotor_m;
   AirframeModel* airframe = &airframe_m;
@@ -21,11 +22,15 @@ HarnessResult run_in_process(const Scenario& s, Recorder* rec, ControlsModel& co
   res.step_wall_us.reserve(static_cast<std::size_t>(s.n_steps));
 
   const double t0 = 0.0;
-  AirframeSample af = airframe->initial_state(t0);
+  AirframeSample af = start.airframe ? *start.airframe : airframe->initial_state(t0);
   if (rec) rec->airframe(af);
   using clock = std::chrono::steady_clock;
-  const auto start = clock::now();
-  for (std::int64_t k = 0; k < s.n_steps; ++k) {
+  const auto wall_start = clock::now();
+  for (std::int64_t k = start.step; k < s.n_steps; ++k) {
+    if (checkpoints.every_steps > 0 && k > start.step && k % checkpoints.every_steps == 0) {
+      if (rec) rec->flush();  // what is recorded up to the checkpoint is on disk with it
+      checkpoints.write(k, af);
+    }
     // Simulated time from the step index, never accumulated, so that every process agrees.
     const double t = t0 + static_cast<double>(k) * s.dt_s;
     const auto ts = clock::now();
@@ -44,7 +49,7 @@ HarnessResult run_in_process(const Scenario& s, Recorder* rec, ControlsModel& co
     }
     ++res.steps;
   }
-  res.wall_s = std::chrono::duration<double>(clock::now() - start).count();
+  res.wall_s = std::chrono::duration<double>(clock::now() - wall_start).count();
   if (rec) rec->flush();
   return res;
 }

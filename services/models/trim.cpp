@@ -16,6 +16,7 @@
 #include "heliflex/recorder.hpp"
 #include "heliflex/rotor/frames.hpp"
 #include "heliflex/rotor/multiblade.hpp"
+#include "heliflex/run_checkpoint.hpp"
 #include "heliflex/yaml_fields.hpp"
 
 namespace heliflex {
@@ -538,10 +539,8 @@ std::unique_ptr<AirframeModel> make_trimmed_airframe(const Scenario& trimmed,
 HarnessResult fly_from_trim(const Scenario& trimmed, const Scenario& s, const TrimSolution& t,
                             Recorder* rec) {
   if (!t.rotor) throw std::invalid_argument("fly_from_trim: the trim carries no rotor");
-  t.rotor->set_time_offset(t.rotor_time_s);
-  auto airframe = make_trimmed_airframe(trimmed, s, t);
-  auto controls = make_controls_model(s);
-  return run_in_process(s, rec, *controls, *t.rotor, *airframe);
+  const FlightModels m = flight_models(trimmed, &t);
+  return run_in_process(s, rec, *m.controls, *m.rotor, *m.airframe);
 }
 
 }  // namespace heliflex

@@ -4,6 +4,8 @@
 #include <spdlog/spdlog.h>
 
 #include <CLI/CLI.hpp>
+#include <chrono>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <numbers>
@@ -16,6 +18,7 @@
 #include "heliflex/harness.hpp"
 #include "heliflex/record_cli.hpp"
 #include "heliflex/report.hpp"
+#include "heliflex/run_checkpoint.hpp"
 #include "heliflex/trim.hpp"
 #include "heliflex/trim_report.hpp"
 
@@ -66,6 +69,44 @@ int run_trim_sweep(const Scenario& base, const std::string& spec, const std::str
   return failures == 0 ? exit_code::kOk : exit_code::kInternal;
 }
 
+// --checkpoint-every-s as a number of steps: at least one step and a whole number of them.
+std::int64_t checkpoint_steps(double every_s, const Scenario& s) {
+  if (every_s == 0) return 0;
+  const double n = std::round(every_s / s.dt_s);
+  if (!(every_s > 0) || n < 1 || std::abs(n * s.dt_s - every_s) > 1e-9 * every_s)
+    throw ConfigError("(command line)", "--checkpoint-every-s",
+                      fmt::format("{} s must be a positive multiple of the run's step run.dt_s = "
+                                  "{} s ({})",
+                                  every_s, s.dt_s, s.file));
+  return static_cast<std::int64_t>(n);
+}
+
+// Flies `models` from `start`, writing checkpoints every `every_steps` (0: none) into
+// OUT/checkpoints; lists them in report.extra.checkpoints.
+HarnessResult fly(const Scenario& input, const TrimSolution* trim, const FlightModels& models,
+                  const HarnessStart& start, std::int64_t every_steps, Recorder& rec,
+                  const std::string& out_dir, RunReport& r) {
+  nlohmann::json written = nlohmann::json::array();
+  HarnessCheckpoints cp;
+  cp.every_steps = every_steps;
+  cp.write = [&](std::int64_t k, const AirframeSample& af) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const std::string path = checkpoint_path(out_dir, k);
+    const std::size_t bytes = write_run_checkpoint(path, {&input, trim, &models}, k, af);
+    const double ms =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    written.push_back({{"step", k},
+                       {"file", std::filesystem::path(path).filename().string()},
+                       {"bytes", bytes},
+                       {"write_ms", ms}});
+  };
+  const HarnessResult h = run_in_process(models.flight, &rec, *models.controls, *models.rotor,
+                                         *models.airframe, start, cp);
+  if (every_steps > 0)
+    r.extra["checkpoints"] = {{"every_steps", every_steps}, {"written", written}};
+  return h;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -85,17 +126,29 @@ int main(int argc, char** argv) {
   app.add_option("--trim-sweep", sweep,
                  "FROM:TO:STEP (kt): trim the scenario's aircraft at each speed, write "
                  "trim_sweep.csv to --out and no time run");
+  double checkpoint_every_s = 0;
+  app.add_option("--checkpoint-every-s", checkpoint_every_s,
+                 "write the state of every model to OUT/checkpoints/step-<k>.ckpt every S "
+                 "simulated seconds (a multiple of run.dt_s), to continue from with --resume");
+  std::string resume_file;
+  app.add_option("--resume", resume_file,
+                 "a checkpoint (RUN/checkpoints/step-<k>.ckpt): continue its run from step k "
+                 "into --out, with the recordings the run would have written from step k on")
+      ->excludes(scenario_opt);
   RecordCli recording;
   recording.add(app);
   try {
     app.parse(argc, argv);
-    if (scenario_file.empty() && replay_dir.empty())
-      throw CLI::RequiredError("--scenario or --replay");
+    if (!resume_file.empty() && (!replay_dir.empty() || !sweep.empty()))
+      throw CLI::ExcludesError("--resume", "--replay and --trim-sweep");
+    if (scenario_file.empty() && replay_dir.empty() && resume_file.empty())
+      throw CLI::RequiredError("--scenario, --replay or --resume");
   } catch (const CLI::ParseError& e) {
     const int rc = app.exit(e);
     return rc == 0 ? exit_code::kOk : exit_code::kConfig;
   }
   if (!replay_dir.empty()) scenario_file = replay_dir + "/scenario.yaml";
+  if (!resume_file.empty()) scenario_file = resume_file;
   auto logger = spdlog::stderr_logger_mt("sim");
   logger->set_pattern("[%H:%M:%S.%e] [%n] [%l] %v");
   logger->set_level(spdlog::level::from_str(log_level));
@@ -107,6 +160,29 @@ int main(int argc, char** argv) {
   try {
     const RecordRates rates = recording.rates();
     const RecordFormat record_format = recording.record_format();
+    if (!resume_file.empty()) {
+      // The checkpoint carries its scenario and trim: no file but it is read, no trim is run.
+      ResumedRun run = resume_run(resume_file);
+      const std::int64_t every = checkpoint_steps(checkpoint_every_s, run.models.flight);
+      r.scenario = run.models.flight.name;
+      r.extra["resumed_from"] = {{"checkpoint", resume_file},
+                                 {"step", run.step},
+                                 {"t_s", static_cast<double>(run.step) * run.models.flight.dt_s}};
+      std::filesystem::create_directories(out_dir);
+      std::ofstream(std::filesystem::path(out_dir) / "scenario.yaml")
+          << run.models.flight.yaml_text;
+      Recorder rec(out_dir, rates, record_format);
+      const HarnessResult h = fly(run.input, run.trim ? &*run.trim : nullptr, run.models,
+                                  {run.step, run.airframe}, every, rec, out_dir, r);
+      r.steps = h.steps;
+      r.sim_time_s = static_cast<double>(h.steps) * run.models.flight.dt_s;
+      r.wall_s = h.wall_s;
+      r.step_latency_us = h.step_wall_us;
+      write_report(r, out_dir);
+      spdlog::info("resumed at step {}: {} steps, {:.3f} s simulated in {:.3f} s", run.step,
+                   h.steps, r.sim_time_s, h.wall_s);
+      return exit_code::kOk;
+    }
     Scenario s = load_scenario_file(scenario_file);
     if (!replay_dir.empty())
       s = replay_scenario(s, (std::filesystem::path(replay_dir) / "controls.csv").string());
@@ -115,9 +191,10 @@ int main(int argc, char** argv) {
                         "live needs a pilot on the DDS domain: fly it distributed (deploy/run.sh); "
                         "heliflex-sim takes schedule or replay (a live run's controls.csv)");
     if (!sweep.empty()) return run_trim_sweep(s, sweep, out_dir);
+    const Scenario input = s;
+    const std::int64_t every = checkpoint_steps(checkpoint_every_s, s);
     report_atmosphere(s, r.extra);
     std::optional<TrimSolution> trim;
-    std::optional<Scenario> trimmed;
     if (s.trim_type != "none") {
       // Free flight or the rotor alone in the wind tunnel (then the flight is the rotor on the
       // held hub at the trim controls).
@@ -131,18 +208,17 @@ int main(int argc, char** argv) {
         write_report(r, out_dir);
         return exit_code::kInternal;
       }
-      // Fly from the trim: its controls and attitude replace the scenario's.
-      trimmed = s;
-      s = flight_scenario(s, t);
-      // Continue from the trim (its rotor and the trimmed airframe): no start transient.
+      // Fly from the trim: its controls and attitude replace the scenario's, and the flight
+      // continues from its rotor and the trimmed airframe (no start transient).
       trim = t;
     }
+    const FlightModels models = flight_models(input, trim ? &*trim : nullptr);
+    s = models.flight;
     r.scenario = s.name;
     std::filesystem::create_directories(out_dir);
     std::ofstream(std::filesystem::path(out_dir) / "scenario.yaml") << s.yaml_text;
     Recorder rec(out_dir, rates, record_format);
-    const HarnessResult h =
-        trim ? fly_from_trim(*trimmed, s, *trim, &rec) : run_in_process(s, &rec);
+    const HarnessResult h = fly(input, trim ? &*trim : nullptr, models, {}, every, rec, out_dir, r);
     r.steps = h.steps;
     r.sim_time_s = static_cast<double>(h.steps) * s.dt_s;
     r.wall_s = h.wall_s;
