@@ -5,7 +5,7 @@
 #
 #   deploy/run.sh [SCENARIO] [--domain N] [--profile FILE.xml] [--pin] [--realtime] [--secure [DIR]]
 #                 [--pilot SCRIPT.csv | --pilot stick[:DEVICE]] [--record TOPIC=every:N ...]
-#                 [--format csv|hdf5]
+#                 [--format csv|hdf5] [--checkpoint-every-s S]
 #
 # --secure: DDS Security on (authentication, access control, encryption; deploy/README.md "Security")
 # with the identities in DIR (default deploy/security/generated, made by
@@ -21,6 +21,9 @@
 # --record TOPIC=every:N: the monitor records only every N-th step of that topic (repeatable;
 # heliflex-monitor --record, deploy/README.md "Run folder"). --format hdf5: the monitor records
 # to recording.h5 instead of a CSV file per topic.
+# --checkpoint-every-s S: every service saves its model state every S simulated seconds and the
+# supervisor writes out/<run-id>/checkpoints/step-<k>.ckpt (deploy/README.md "Checkpoints and
+# resume"; heliflex-sim --resume continues from one).
 # Environment: HELIFLEX_DOMAIN_ID (default 0); HELIFLEX_NO_BUILD=1 skips the build step.
 # Ctrl-C stops every process cleanly.
 set -euo pipefail
@@ -33,6 +36,7 @@ realtime=0
 secure_dir=""
 pilot=""
 record_args=()
+checkpoint_args=()
 while [ $# -gt 0 ]; do
   case "$1" in
     --domain) domain="$2"; shift 2 ;;
@@ -42,11 +46,12 @@ while [ $# -gt 0 ]; do
     --pilot) pilot="$2"; shift 2 ;;
     --record) record_args+=(--record "$2"); shift 2 ;;
     --format) record_args+=(--format "$2"); shift 2 ;;
+    --checkpoint-every-s) checkpoint_args=(--checkpoint-every-s "$2"); shift 2 ;;
     --secure)
       secure_dir="$root/deploy/security/generated"
       if [ $# -ge 2 ] && [ -d "$2" ]; then secure_dir="$(cd "$2" && pwd)"; shift; fi
       shift ;;
-    -h|--help) sed -n '2,25p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,28p' "$0"; exit 0 ;;
     *) scenario="$1"; shift ;;
   esac
 done
@@ -141,7 +146,7 @@ start_run() {
     pids+=($stick)
     space
   fi
-  $(cpu 1) "$bin/heliflex-supervisor" "${common[@]}" "${rt_supervisor[@]}" --scenario "$scenario" --out "$out" --run-id "$run_id" \
+  $(cpu 1) "$bin/heliflex-supervisor" "${common[@]}" "${rt_supervisor[@]}" "${checkpoint_args[@]}" --scenario "$scenario" --out "$out" --run-id "$run_id" \
     --require-monitor 2>&1 | tee "$out/logs/supervisor.log" >&2 &
   sup=$!
   pids+=($sup)

@@ -173,18 +173,19 @@ sign governance.xml governance.p7s
 # Who writes and reads what: the topic table of idl/README.md.
 readable_all="RunConfig ServiceStatus StepGrant PilotInput ControlInputs AirframeState RotorLoads RotorState BladeLoads TrimPoint TrimEvaluation TrimResult RunSummary"
 identity supervisor
+# ModelState: the services' parts of a checkpoint (--checkpoint-every-s), for the supervisor only.
 permissions supervisor "RunConfig ServiceStatus StepGrant TrimPoint TrimResult RunSummary" \
-  "ServiceStatus AirframeState TrimEvaluation"
+  "ServiceStatus AirframeState TrimEvaluation ModelState"
 identity rotor
 # StepInputRequest and repair/*: a lost step input asked for again (idl/README.md "Topics and QoS").
-permissions rotor "ServiceStatus RotorLoads RotorState BladeLoads TrimEvaluation StepInputRequest repair/RotorLoads" \
+permissions rotor "ServiceStatus RotorLoads RotorState BladeLoads TrimEvaluation StepInputRequest repair/RotorLoads ModelState" \
   "RunConfig ServiceStatus StepGrant ControlInputs AirframeState TrimPoint TrimResult StepInputRequest repair/ControlInputs repair/AirframeState"
 identity airframe
-permissions airframe "ServiceStatus AirframeState TrimEvaluation StepInputRequest repair/AirframeState" \
+permissions airframe "ServiceStatus AirframeState TrimEvaluation StepInputRequest repair/AirframeState ModelState" \
   "RunConfig ServiceStatus StepGrant ControlInputs RotorLoads TrimPoint TrimEvaluation TrimResult StepInputRequest repair/ControlInputs repair/RotorLoads"
 identity controls
 # PilotInput: live controls; AirframeState and StepInputRequest out: the SCAS's rate feedback.
-permissions controls "ServiceStatus ControlInputs repair/ControlInputs StepInputRequest" \
+permissions controls "ServiceStatus ControlInputs repair/ControlInputs StepInputRequest ModelState" \
   "RunConfig ServiceStatus StepGrant TrimResult StepInputRequest PilotInput AirframeState repair/AirframeState"
 # The pilot (heliflex-stick, a cockpit): writes PilotInput and nothing else of the run.
 identity pilot

@@ -2,7 +2,9 @@
 
 #include <fmt/format.h>
 
+#include <cmath>
 #include <filesystem>
+#include <fstream>
 
 #include "heliflex/build_id.hpp"
 #include "heliflex/checkpoint.hpp"
@@ -11,18 +13,18 @@
 namespace heliflex {
 namespace {
 
-// The trim a flight continues from, as far as the flight's models are built from it.
+// The trim a flight continues from, as far as the flight's models are built from it (the
+// settled tail inflow is not needed: the airframe's state, loaded after, carries it).
 struct CheckpointTrim {
   bool trimmed = false;
   std::array<double, 4> controls{};  // rad
-  double pitch = 0, roll = 0, tail_inflow = 0;
+  double pitch = 0, roll = 0;
   template <class V, class S>
   static void fields(V& v, S& s) {
     v("trimmed", s.trimmed);
     v("controls", s.controls);
     v("pitch", s.pitch);
     v("roll", s.roll);
-    v("tail_inflow", s.tail_inflow);
   }
 };
 
@@ -54,30 +56,84 @@ std::string checkpoint_path(const std::string& run_dir, std::int64_t step) {
       .string();
 }
 
-std::size_t write_run_checkpoint(const std::string& path, const RunCheckpointSource& src,
-                                 std::int64_t step, const AirframeSample& airframe) {
-  StateWriter w = begin_checkpoint({build_id(), scenario_hash(src.input->yaml_text), step});
-  w("scenario", src.input->yaml_text);
-  w("scenario_name", src.input->file);
+std::int64_t checkpoint_interval_steps(double every_s, const Scenario& s,
+                                       const std::string& option) {
+  if (every_s == 0) return 0;
+  const double n = std::round(every_s / s.dt_s);
+  if (!(every_s > 0) || n < 1 || std::abs(n * s.dt_s - every_s) > 1e-9 * every_s)
+    throw ConfigError("(command line)", option,
+                      fmt::format("{} s must be a positive multiple of the run's step run.dt_s = "
+                                  "{} s ({})",
+                                  every_s, s.dt_s, s.file));
+  return static_cast<std::int64_t>(n);
+}
+
+std::string controls_part(const ControlsModel& m) {
+  StateWriter w;
+  w.group("controls_model");
+  m.save_state(w);
+  return w.bytes();
+}
+std::string rotor_part(const RotorModel& m) {
+  StateWriter w;
+  w.group("rotor_model");
+  m.save_state(w);
+  return w.bytes();
+}
+std::string airframe_part(const AirframeModel& m, const AirframeSample& sample) {
+  StateWriter w;
+  w.group("airframe_model");
+  m.save_state(w);
+  w("airframe_sample", sample);
+  return w.bytes();
+}
+
+std::size_t write_run_checkpoint(const std::string& path, const Scenario& input,
+                                 const TrimSolution* trim, std::int64_t step,
+                                 const CheckpointParts& parts) {
+  StateWriter w = begin_checkpoint({build_id(), scenario_hash(input.yaml_text), step});
+  w("scenario", input.yaml_text);
+  w("scenario_name", input.name);
   CheckpointTrim t;
-  if (src.trim) {
+  if (trim) {
     t.trimmed = true;
-    t.controls = src.trim->controls;
-    t.pitch = src.trim->pitch;
-    t.roll = src.trim->roll;
-    t.tail_inflow = src.trim->tail_inflow;
+    t.controls = trim->controls;
+    t.pitch = trim->pitch;
+    t.roll = trim->roll;
   }
   w("trim", t);
-  w.group("controls_model");
-  src.models->controls->save_state(w);
-  w.group("rotor_model");
-  src.models->rotor->save_state(w);
-  w.group("airframe_model");
-  src.models->airframe->save_state(w);
-  w("airframe_sample", airframe);
+  for (const std::string* p : {&parts.controls, &parts.rotor, &parts.airframe})
+    w.raw(p->data(), p->size());
   std::filesystem::create_directories(std::filesystem::path(path).parent_path());
   write_checkpoint(path, w);
   return w.bytes().size();
+}
+
+std::size_t write_run_checkpoint(const std::string& path, const RunCheckpointSource& src,
+                                 std::int64_t step, const AirframeSample& airframe) {
+  return write_run_checkpoint(path, *src.input, src.trim, step,
+                              {controls_part(*src.models->controls), rotor_part(*src.models->rotor),
+                               airframe_part(*src.models->airframe, airframe)});
+}
+
+CheckpointIndex::CheckpointIndex(std::string run_dir, std::int64_t every_steps, double dt_s)
+    : dir_(std::move(run_dir)), dt_s_(dt_s) {
+  index_ = {{"every_steps", every_steps}, {"checkpoints", nlohmann::json::array()}};
+}
+
+void CheckpointIndex::add(std::int64_t step, const std::string& path, std::size_t bytes,
+                          double write_ms) {
+  index_["checkpoints"].push_back({{"step", step},
+                                   {"t_s", static_cast<double>(step) * dt_s_},
+                                   {"file", std::filesystem::path(path).filename().string()},
+                                   {"bytes", bytes},
+                                   {"write_ms", write_ms}});
+  const auto file = std::filesystem::path(dir_) / "checkpoints" / "index.json";
+  const auto tmp = file.string() + ".tmp";
+  std::ofstream(tmp) << index_.dump(2) << "\n";
+  std::error_code ec;
+  std::filesystem::rename(tmp, file, ec);
+  if (ec) throw ConfigError(file.string(), "(file)", "cannot write: " + ec.message());
 }
 
 ResumedRun resume_run(const std::string& file) {
@@ -98,7 +154,6 @@ ResumedRun resume_run(const std::string& file) {
     sol.controls = t.controls;
     sol.pitch = t.pitch;
     sol.roll = t.roll;
-    sol.tail_inflow = t.tail_inflow;
     run.trim = sol;
   }
   run.models = flight_models(run.input, run.trim ? &*run.trim : nullptr);

@@ -18,6 +18,7 @@
 #include "heliflex/errors.hpp"
 #include "heliflex/models.hpp"
 #include "heliflex/pilot_controls.hpp"
+#include "heliflex/run_checkpoint.hpp"
 #include "heliflex/trim.hpp"
 
 namespace heliflex::dds {
@@ -219,6 +220,12 @@ class RoleLoop {
         throw ConfigError("RunConfig of run " + run_id_, "monitors_required",
                           fmt::format("{} is out of range: allowed 0..{}",
                                       config_.monitors_required(), kMaxRequiredMonitors));
+      if (config_.checkpoint_every_steps() < 0)
+        throw ConfigError("RunConfig of run " + run_id_, "checkpoint_every_steps",
+                          fmt::format("{} is negative: allowed 0 (none) or more",
+                                      config_.checkpoint_every_steps()));
+      if (config_.checkpoint_every_steps() > 0)
+        state_w_.emplace(node_, topic::kModelState, QosClass::kTrim);
       switch (role_) {
         case Role::kControls:
           controls_ = make_controls_model(scenario_);
@@ -317,6 +324,7 @@ class RoleLoop {
       append_unmatched(out, what, matched, needed);
     };
     need("StepGrant reader", grant_r_.matched(), 1);
+    if (state_w_) need("ModelState writer", state_w_->matched(), 1);  // the supervisor
     if (scenario_.trim_type != "none") {
       need("TrimResult reader", trim_result_r_->matched(), 1);
       if (role_ != Role::kControls) need("TrimPoint reader", trim_point_r_->matched(), 1);
@@ -452,6 +460,30 @@ class RoleLoop {
                          std::chrono::duration<double>(static_cast<double>(k) * slot_s_));
   }
 
+  // Checkpoints (RunConfig.checkpoint_every_steps, docs/DESIGN.md §7): this service's part of
+  // the checkpoint before step k, to the supervisor, which writes the file from the three parts.
+  // Called once the step's inputs are there, before the model takes them.
+  void publish_state_before(std::int64_t k) {
+    if (!state_w_ || k == 0 || k % config_.checkpoint_every_steps() != 0) return;
+    std::string part;
+    switch (role_) {
+      case Role::kControls:
+        part = controls_part(*controls_);
+        break;
+      case Role::kRotor:
+        part = rotor_part(*rotor_);
+        break;
+      case Role::kAirframe:
+        part = airframe_part(*airframe_, current_airframe_);
+        break;
+    }
+    state_msg_.run_id(run_id_);
+    state_msg_.service(name_);
+    state_msg_.step(k);
+    state_msg_.state().assign(part.begin(), part.end());
+    state_w_->write(state_msg_);
+  }
+
   // Computes every step whose inputs are present; returns true if any progress was made.
   bool compute() {
     bool progress = false;
@@ -472,7 +504,10 @@ class RoleLoop {
         if (airframe_in_) {  // SCAS: rate feedback from the airframe state of this step
           const AirframeSample* a = airframe_in_->ring.get(k);
           if (!a) break;
+          publish_state_before(k);
           controls_->set_airframe(*a);
+        } else {
+          publish_state_before(k);
         }
         if (pilot_r_) take_pilot_input(t_start);
         controls_out_->write(controls_->inputs(k, t), run_id_);
@@ -480,6 +515,7 @@ class RoleLoop {
         const ControlSample* c = controls_in_->ring.get(k);
         const AirframeSample* a = airframe_in_->ring.get(k);
         if (!c || !a) break;
+        publish_state_before(k);
         rotor_->step(*c, *a, k, t, dt, rotor_out_);
         loads_out_->write(rotor_out_.loads, run_id_);  // the critical path: publish loads first
         to_idl(rotor_out_.state, run_id_, rotor_state_msg_out_);
@@ -492,6 +528,7 @@ class RoleLoop {
         const ControlSample* c = controls_in_->ring.get(k);
         const RotorLoadsSample* l = loads_in_->ring.get(k);
         if (!c || !l) break;
+        publish_state_before(k);
         current_airframe_ = airframe_->step(*c, *l, k, t, dt);
         airframe_out_->write(current_airframe_, run_id_);
       }
@@ -949,6 +986,8 @@ class RoleLoop {
   std::optional<Reader<heliflex::TrimResult, heliflex::TrimResultPubSubType>> trim_result_r_;
   std::optional<Reader<heliflex::TrimPoint, heliflex::TrimPointPubSubType>> trim_point_r_;
   std::optional<Writer<heliflex::TrimEvaluation, heliflex::TrimEvaluationPubSubType>> trim_eval_w_;
+  std::optional<Writer<heliflex::ModelState, heliflex::ModelStatePubSubType>> state_w_;
+  heliflex::ModelState state_msg_;
   std::optional<Reader<heliflex::TrimEvaluation, heliflex::TrimEvaluationPubSubType>> trim_eval_r_;
   fdds::WaitSet ws_;
   std::exception_ptr listener_failure_;

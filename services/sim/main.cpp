@@ -69,41 +69,25 @@ int run_trim_sweep(const Scenario& base, const std::string& spec, const std::str
   return failures == 0 ? exit_code::kOk : exit_code::kInternal;
 }
 
-// --checkpoint-every-s as a number of steps: at least one step and a whole number of them.
-std::int64_t checkpoint_steps(double every_s, const Scenario& s) {
-  if (every_s == 0) return 0;
-  const double n = std::round(every_s / s.dt_s);
-  if (!(every_s > 0) || n < 1 || std::abs(n * s.dt_s - every_s) > 1e-9 * every_s)
-    throw ConfigError("(command line)", "--checkpoint-every-s",
-                      fmt::format("{} s must be a positive multiple of the run's step run.dt_s = "
-                                  "{} s ({})",
-                                  every_s, s.dt_s, s.file));
-  return static_cast<std::int64_t>(n);
-}
-
 // Flies `models` from `start`, writing checkpoints every `every_steps` (0: none) into
 // OUT/checkpoints; lists them in report.extra.checkpoints.
 HarnessResult fly(const Scenario& input, const TrimSolution* trim, const FlightModels& models,
                   const HarnessStart& start, std::int64_t every_steps, Recorder& rec,
                   const std::string& out_dir, RunReport& r) {
-  nlohmann::json written = nlohmann::json::array();
+  CheckpointIndex index(out_dir, every_steps, models.flight.dt_s);
   HarnessCheckpoints cp;
   cp.every_steps = every_steps;
   cp.write = [&](std::int64_t k, const AirframeSample& af) {
     const auto t0 = std::chrono::steady_clock::now();
     const std::string path = checkpoint_path(out_dir, k);
     const std::size_t bytes = write_run_checkpoint(path, {&input, trim, &models}, k, af);
-    const double ms =
-        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-    written.push_back({{"step", k},
-                       {"file", std::filesystem::path(path).filename().string()},
-                       {"bytes", bytes},
-                       {"write_ms", ms}});
+    index.add(
+        k, path, bytes,
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
   };
   const HarnessResult h = run_in_process(models.flight, &rec, *models.controls, *models.rotor,
                                          *models.airframe, start, cp);
-  if (every_steps > 0)
-    r.extra["checkpoints"] = {{"every_steps", every_steps}, {"written", written}};
+  if (every_steps > 0) r.extra["checkpoints"] = index.json();
   return h;
 }
 
@@ -163,7 +147,7 @@ int main(int argc, char** argv) {
     if (!resume_file.empty()) {
       // The checkpoint carries its scenario and trim: no file but it is read, no trim is run.
       ResumedRun run = resume_run(resume_file);
-      const std::int64_t every = checkpoint_steps(checkpoint_every_s, run.models.flight);
+      const std::int64_t every = checkpoint_interval_steps(checkpoint_every_s, run.models.flight);
       r.scenario = run.models.flight.name;
       r.extra["resumed_from"] = {{"checkpoint", resume_file},
                                  {"step", run.step},
@@ -192,7 +176,7 @@ int main(int argc, char** argv) {
                         "heliflex-sim takes schedule or replay (a live run's controls.csv)");
     if (!sweep.empty()) return run_trim_sweep(s, sweep, out_dir);
     const Scenario input = s;
-    const std::int64_t every = checkpoint_steps(checkpoint_every_s, s);
+    const std::int64_t every = checkpoint_interval_steps(checkpoint_every_s, s);
     report_atmosphere(s, r.extra);
     std::optional<TrimSolution> trim;
     if (s.trim_type != "none") {

@@ -7,6 +7,8 @@
 #include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <map>
+#include <optional>
 #include <random>
 #include <thread>
 
@@ -18,6 +20,7 @@
 #include "heliflex/dds/service_base.hpp"
 #include "heliflex/errors.hpp"
 #include "heliflex/report.hpp"
+#include "heliflex/run_checkpoint.hpp"
 #include "heliflex/scenario.hpp"
 #include "heliflex/trim.hpp"
 #include "heliflex/trim_report.hpp"
@@ -48,8 +51,9 @@ struct RunError {
 class Supervisor {
  public:
   Supervisor(const CommonCli& cli, Scenario s, std::string out_dir, int monitors_required,
-             const std::string& run_id, bool allow_mixed_builds)
+             const std::string& run_id, bool allow_mixed_builds, std::int64_t checkpoint_every)
       : s_(std::move(s)),
+        checkpoint_every_(checkpoint_every),
         out_dir_(std::move(out_dir)),
         monitors_required_(monitors_required),
         allow_mixed_builds_(allow_mixed_builds),
@@ -70,6 +74,11 @@ class Supervisor {
     report_.run_id = run_id_ = run_id.empty() ? make_run_id() : run_id;
     peers_.set_run(run_id_);
     if (out_dir_.empty()) out_dir_ = "out/" + run_id_;
+    if (checkpoint_every_ > 0) {
+      state_r_.emplace(node_, topic::kModelState, QosClass::kTrim);
+      ws_.attach_condition(state_r_->condition());
+      index_.emplace(out_dir_, checkpoint_every_, s_.dt_s);
+    }
     report_.scenario = s_.name;
     report_.mode = "distributed";
     report_atmosphere(s_, report_.extra);
@@ -192,6 +201,7 @@ class Supervisor {
     c.t0(0.0);
     c.monitors_required(monitors_required_);
     c.build_id(build_id());
+    c.checkpoint_every_steps(checkpoint_every_);
     config_w_.write(c);
     config_written_ = true;
     const auto start = SteadyClock::now();
@@ -318,6 +328,7 @@ class Supervisor {
     }
     const TrimSolution& t = run.trim;
     report_trim(s_, run, report_.extra);
+    if (t.converged) trim_ = t;
     heliflex::TrimResult r;
     to_idl(t, run_id_, r);
     trim_result_w_.write(r);
@@ -344,6 +355,44 @@ class Supervisor {
     g.wall_elapsed_s(start_ == SteadyClock::time_point{} ? 0.0 : seconds_since(start_));
     grant_w_.write(g);
     last_grant_sent_ = SteadyClock::now();
+  }
+
+  // Checkpoints (docs/DESIGN.md §7): each service's part of step k arrives as a ModelState; with
+  // all three the file is written, as heliflex-sim writes it, and the index updated.
+  void take_model_states() {
+    if (!state_r_) return;
+    while (state_r_->take(state_msg_)) {
+      if (state_msg_.run_id() != run_id_ || state_msg_.step() <= 0 ||
+          state_msg_.step() >= s_.n_steps || state_msg_.step() % checkpoint_every_ != 0) {
+        ++rejected_states_;
+        continue;
+      }
+      CheckpointParts& p = parts_[state_msg_.step()];
+      const std::string who = state_msg_.service().to_string();
+      std::string* slot = who == "controls"   ? &p.controls
+                          : who == "rotor"    ? &p.rotor
+                          : who == "airframe" ? &p.airframe
+                                              : nullptr;
+      if (!slot) {
+        ++rejected_states_;
+        continue;
+      }
+      slot->assign(state_msg_.state().begin(), state_msg_.state().end());
+    }
+    for (auto it = parts_.begin(); it != parts_.end();) {
+      const CheckpointParts& p = it->second;
+      if (p.controls.empty() || p.rotor.empty() || p.airframe.empty()) {
+        ++it;
+        continue;
+      }
+      const auto t0 = SteadyClock::now();
+      const std::string path = checkpoint_path(out_dir_, it->first);
+      const std::size_t bytes =
+          write_run_checkpoint(path, s_, trim_ ? &*trim_ : nullptr, it->first, p);
+      index_->add(it->first, path, bytes, seconds_since(t0) * 1e3);
+      spdlog::info("checkpoint of step {}: {} ({} bytes)", it->first, path, bytes);
+      it = parts_.erase(it);
+    }
   }
 
   // Step k is complete when airframe state k+1 arrives: it needs rotor loads(k), which need
@@ -427,6 +476,7 @@ class Supervisor {
       }
       wait_once(50);
       drain();
+      take_model_states();
       poll_peers();
       const std::int64_t done = af_last_;
       if (done > completed_) {
@@ -528,6 +578,7 @@ class Supervisor {
     while (true) {
       wait_once(20);
       poll_peers();
+      take_model_states();
       waiting_for.clear();
       for (const auto& name : required_) {
         const PeerInfo* p = peers_.find(name);
@@ -558,6 +609,15 @@ class Supervisor {
     if (peers_.stale_samples() > 0)
       spdlog::warn("ignored {} status samples of processes serving other runs",
                    peers_.stale_samples());
+    if (index_) {
+      report_.extra["checkpoints"] = index_->json();
+      if (!parts_.empty())
+        spdlog::warn("{} checkpoints incomplete at the end (not every service's part arrived)",
+                     parts_.size());
+      if (rejected_states_ > 0)
+        spdlog::warn("refused {} ModelState samples (another run, step or service)",
+                     rejected_states_);
+    }
     write_report(report_, out_dir_);
     const auto lat = latency_stats(report_.step_latency_us);
     if (configured_) spdlog::info("{} (last heartbeats)", slowest().second);
@@ -574,6 +634,7 @@ class Supervisor {
   static constexpr double kObserverSilenceS = 1.0;
 
   Scenario s_;
+  std::int64_t checkpoint_every_ = 0;  // steps between checkpoints, 0: none
   std::string out_dir_;
   int monitors_required_;
   bool allow_mixed_builds_;
@@ -587,6 +648,12 @@ class Supervisor {
   Writer<heliflex::TrimPoint, heliflex::TrimPointPubSubType> trim_point_w_;
   Reader<heliflex::TrimEvaluation, heliflex::TrimEvaluationPubSubType> trim_eval_r_;
   Writer<heliflex::TrimResult, heliflex::TrimResultPubSubType> trim_result_w_;
+  std::optional<Reader<heliflex::ModelState, heliflex::ModelStatePubSubType>> state_r_;
+  heliflex::ModelState state_msg_;
+  std::map<std::int64_t, CheckpointParts> parts_;  // step -> the parts arrived so far
+  std::optional<CheckpointIndex> index_;
+  std::optional<TrimSolution> trim_;  // converged: what the flight continues from
+  unsigned long long rejected_states_ = 0;
   fdds::WaitSet ws_;
   long long eval_id_ = 0;
   std::vector<std::string> required_;
@@ -619,6 +686,11 @@ int main(int argc, char** argv) {
   app.add_flag("--require-monitor", require_monitor,
                "wait for a heliflex-monitor before starting (its recording is then complete); "
                "run.require_monitors: N in the scenario waits for N");
+  double checkpoint_every_s = 0;
+  app.add_option("--checkpoint-every-s", checkpoint_every_s,
+                 "every service saves its model state every S simulated seconds (a multiple of "
+                 "run.dt_s); this supervisor writes OUT/checkpoints/step-<k>.ckpt, as heliflex-sim "
+                 "does, and OUT/checkpoints/index.json");
   bool allow_mixed_builds = false;
   app.add_flag("--allow-mixed-builds", allow_mixed_builds,
                "run services of another build than this supervisor's (their build ids are "
@@ -633,6 +705,7 @@ int main(int argc, char** argv) {
   install_signal_handlers();
   if (realtime_priority > 0) apply_realtime(realtime_priority);
   Scenario s;
+  std::int64_t checkpoint_every = 0;
   try {
     validate(cli.dds);
     // The step inputs carry run_id as string<64> (idl/heliflex.idl).
@@ -646,6 +719,7 @@ int main(int argc, char** argv) {
     // controls, the SCAS gains) when this host has it. The services check it all again with
     // the files their hosts have; a replay's controls.csv is the controls host's.
     check_scenario(s, false, false);
+    checkpoint_every = checkpoint_interval_steps(checkpoint_every_s, s);
   } catch (const ConfigError& e) {
     spdlog::error("{}", e.what());
     if (!out_dir.empty()) {
@@ -663,7 +737,8 @@ int main(int argc, char** argv) {
     int rc = exit_code::kInternal;
     {
       const int monitors = std::max(require_monitor ? 1 : 0, s.require_monitors);
-      Supervisor sup(cli, std::move(s), out_dir, monitors, run_id, allow_mixed_builds);
+      Supervisor sup(cli, std::move(s), out_dir, monitors, run_id, allow_mixed_builds,
+                     checkpoint_every);
       rc = sup.run();
       arm_exit_watchdog(rc);  // the report is written; DDS teardown must not hold the process
     }

@@ -70,6 +70,31 @@ class SimCheckpoint : public RunFixture {
   std::filesystem::path scenarios() const {
     return std::filesystem::path(HELIFLEX_SOURCE_DIR) / "deploy" / "scenarios";
   }
+  void expect_distributed(const std::string& scenario, const std::string& every_s,
+                          const std::vector<long long>& steps, long long resume_at) {
+    const auto out = dir_ / "dist";
+    FullRun run =
+        start_all(scenario, out, true, {{"supervisor", {"--checkpoint-every-s", every_s}}});
+    expect_all_exit(run, 0, 90);
+    ASSERT_EQ(sim({"--scenario", scenario, "--checkpoint-every-s", every_s}, "sim"), 0)
+        << log("sim");
+    const auto index = nlohmann::json::parse(read_file(out / "checkpoints" / "index.json"));
+    ASSERT_EQ(index["checkpoints"].size(), steps.size()) << index.dump();
+    for (std::size_t i = 0; i < steps.size(); ++i) {
+      const std::string name = "step-" + std::to_string(steps[i]) + ".ckpt";
+      EXPECT_EQ(index["checkpoints"][i]["step"], steps[i]);
+      EXPECT_EQ(index["checkpoints"][i]["file"], name);
+      const std::string d = read_file(out / "checkpoints" / name);
+      EXPECT_FALSE(d.empty()) << name;
+      EXPECT_TRUE(d == read_file(dir_ / "sim" / "checkpoints" / name))
+          << name << " differs from heliflex-sim's";
+    }
+    EXPECT_EQ(report(out)["checkpoints"], index);
+    const auto ckpt = out / "checkpoints" / ("step-" + std::to_string(resume_at) + ".ckpt");
+    ASSERT_EQ(sim({"--resume", ckpt.string()}, "resumed"), 0) << log("resumed");
+    for (const char* topic : kRecordedTopics)
+      EXPECT_EQ(rows_from(out / topic, resume_at), rows_from(dir_ / "resumed" / topic, 0)) << topic;
+  }
 };
 
 TEST_F(SimCheckpoint, TwoMassResumesByteIdentical) {
@@ -92,6 +117,21 @@ TEST_F(SimCheckpoint, MainJobResumesByteIdenticalWithoutTrimming) {
 TEST_F(SimCheckpoint, WindTunnelResumesByteIdentical) {
   init(0);
   expect_resume_identical((scenarios() / "bo105-mu0197-wind-tunnel.yaml").string(), "0.1", 50, 100);
+}
+
+// A distributed run's checkpoints (every service publishes its part, the supervisor writes the
+// file) are byte-identical to heliflex-sim's for the same run, and heliflex-sim resumes one into
+// the distributed run's recordings from its step on.
+TEST_F(SimCheckpoint, DistributedTwoMassCheckpointsEqualInProcessAndResume) {
+  init(206);
+  const auto sc = write_scenario("s.yaml", two_mass_scenario(1.0));
+  expect_distributed(sc.string(), "0.25", {250, 500, 750}, 500);
+}
+
+// The main job over DDS: trim and derivatives coordinated by the supervisor, then the flight.
+TEST_F(SimCheckpoint, DistributedMainJobCheckpointsEqualInProcessAndResume) {
+  init(207);
+  expect_distributed((scenarios() / "default.yaml").string(), "1.0", {500, 1000, 1500}, 1000);
 }
 
 TEST_F(SimCheckpoint, BadOptionsAndCheckpointsAreRefusedByName) {

@@ -96,7 +96,8 @@ class RunFixture : public ::testing::Test {
     while (count_lines(file) < rows && std::chrono::steady_clock::now() - t0 < 20s)
       std::this_thread::sleep_for(50ms);
   }
-  // extra: more arguments for some services, e.g. {{"rotor", {"--fault-drop-input", ...}}}.
+  // extra: more arguments for some processes, e.g. {{"rotor", {"--fault-drop-input", ...}}} (the
+  // supervisor's under "supervisor").
   FullRun start_all(const std::filesystem::path& scenario, const std::filesystem::path& out,
                     bool with_monitor = true,
                     const std::map<std::string, std::vector<std::string>>& extra = {}) {
@@ -126,7 +127,9 @@ class RunFixture : public ::testing::Test {
       r.monitor = start("monitor", m);
     }
     space();
-    r.supervisor = start_supervisor(scenario, out, with_monitor);
+    const auto sup = extra.find("supervisor");
+    r.supervisor = start_supervisor(scenario, out, with_monitor,
+                                    sup == extra.end() ? std::vector<std::string>{} : sup->second);
     return r;
   }
   void expect_all_exit(FullRun& r, int code, double deadline_s = kProcessDeadline) {
@@ -163,10 +166,11 @@ class RunFixture : public ::testing::Test {
     return std::make_unique<Process>(bin("heliflex-" + service), args, log, cwd);
   }
   std::unique_ptr<Process> start_supervisor(const std::filesystem::path& scenario,
-                                            const std::filesystem::path& out,
-                                            bool require_monitor) {
+                                            const std::filesystem::path& out, bool require_monitor,
+                                            const std::vector<std::string>& extra = {}) {
     std::vector<std::string> a{"--scenario", scenario.string(), "--out", out.string()};
     if (require_monitor) a.push_back("--require-monitor");
+    a.insert(a.end(), extra.begin(), extra.end());
     return start("supervisor", a);
   }
   nlohmann::json report(const std::filesystem::path& out) {

@@ -8,6 +8,7 @@
 #include <array>
 #include <cstdint>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 
@@ -28,6 +29,41 @@ FlightModels flight_models(const Scenario& input, const TrimSolution* trim);
 
 // DIR/checkpoints/step-<k>.ckpt
 std::string checkpoint_path(const std::string& run_dir, std::int64_t step);
+
+// --checkpoint-every-s as a number of steps (0 for 0): ConfigError naming `option` unless a
+// positive multiple of the scenario's run.dt_s.
+std::int64_t checkpoint_interval_steps(double every_s, const Scenario& s,
+                                       const std::string& option = "--checkpoint-every-s");
+
+// Each role's part of a checkpoint: a section marker and the model's state, for the airframe
+// also its sample of the step. heliflex-sim writes the three parts itself; a distributed run's
+// services publish theirs (ModelState) and the supervisor writes the same file from them.
+std::string controls_part(const ControlsModel& m);
+std::string rotor_part(const RotorModel& m);
+std::string airframe_part(const AirframeModel& m, const AirframeSample& sample);
+struct CheckpointParts {
+  std::string controls, rotor, airframe;
+};
+// Writes the checkpoint of step k from the scenario as started, the trim (or null) and the
+// parts (atomically); returns its size in bytes.
+std::size_t write_run_checkpoint(const std::string& path, const Scenario& input,
+                                 const TrimSolution* trim, std::int64_t step,
+                                 const CheckpointParts& parts);
+
+// RUN/checkpoints/index.json, rewritten (atomically) after each checkpoint, so that it lists
+// every checkpoint written even when the run ends in a crash: {"every_steps": N, "checkpoints":
+// [{"step", "t_s", "file", "bytes", "write_ms"}]}. report.json carries the same at the end.
+class CheckpointIndex {
+ public:
+  CheckpointIndex(std::string run_dir, std::int64_t every_steps, double dt_s);
+  void add(std::int64_t step, const std::string& path, std::size_t bytes, double write_ms);
+  const nlohmann::json& json() const { return index_; }
+
+ private:
+  std::string dir_;
+  double dt_s_;
+  nlohmann::json index_;
+};
 
 // What heliflex-sim keeps to write checkpoints of one run.
 struct RunCheckpointSource {
