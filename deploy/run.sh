@@ -6,6 +6,7 @@
 #   deploy/run.sh [SCENARIO] [--domain N] [--profile FILE.xml] [--pin] [--realtime] [--secure [DIR]]
 #                 [--pilot SCRIPT.csv | --pilot stick[:DEVICE]] [--record TOPIC=every:N ...]
 #                 [--format csv|hdf5] [--checkpoint-every-s S]
+#   deploy/run.sh --resume RUN_FOLDER[:STEP] [options as above]
 #
 # --secure: DDS Security on (authentication, access control, encryption; deploy/README.md "Security")
 # with the identities in DIR (default deploy/security/generated, made by
@@ -24,6 +25,9 @@
 # --checkpoint-every-s S: every service saves its model state every S simulated seconds and the
 # supervisor writes out/<run-id>/checkpoints/step-<k>.ckpt (deploy/README.md "Checkpoints and
 # resume"; heliflex-sim --resume continues from one).
+# --resume RUN_FOLDER[:STEP]: a new run (new run id and folder) of that run's scenario from its
+# checkpoint of STEP (default: the last in RUN_FOLDER/checkpoints/index.json); its recordings from
+# that step on are byte-identical to the original run's.
 # Environment: HELIFLEX_DOMAIN_ID (default 0); HELIFLEX_NO_BUILD=1 skips the build step.
 # Ctrl-C stops every process cleanly.
 set -euo pipefail
@@ -37,6 +41,7 @@ secure_dir=""
 pilot=""
 record_args=()
 checkpoint_args=()
+resume=""
 while [ $# -gt 0 ]; do
   case "$1" in
     --domain) domain="$2"; shift 2 ;;
@@ -47,11 +52,12 @@ while [ $# -gt 0 ]; do
     --record) record_args+=(--record "$2"); shift 2 ;;
     --format) record_args+=(--format "$2"); shift 2 ;;
     --checkpoint-every-s) checkpoint_args=(--checkpoint-every-s "$2"); shift 2 ;;
+    --resume) resume="$2"; shift 2 ;;
     --secure)
       secure_dir="$root/deploy/security/generated"
       if [ $# -ge 2 ] && [ -d "$2" ]; then secure_dir="$(cd "$2" && pwd)"; shift; fi
       shift ;;
-    -h|--help) sed -n '2,28p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,32p' "$0"; exit 0 ;;
     *) scenario="$1"; shift ;;
   esac
 done
@@ -67,9 +73,28 @@ case "$pilot" in
     fi
     pilot_args=(--script "$(cd "$(dirname "$pilot")" && pwd)/$(basename "$pilot")" --duration-s 86400) ;;
 esac
-if [ ! -f "$scenario" ]; then
+if [ -n "$resume" ]; then
+  folder="${resume%%:*}"
+  step=""; [ "$folder" != "$resume" ] && step="${resume#*:}"
+  index="$folder/checkpoints/index.json"
+  if [ ! -f "$index" ]; then
+    echo "deploy/run.sh: --resume $resume: $index does not exist (a run with --checkpoint-every-s has one)" >&2
+    exit 2
+  fi
+  if [ -z "$step" ]; then
+    step=$(grep -o '"step": *[0-9]*' "$index" | tail -1 | grep -o '[0-9]*$' || true)
+  fi
+  ckpt="$folder/checkpoints/step-$step.ckpt"
+  if [ -z "$step" ] || [ ! -f "$ckpt" ]; then
+    echo "deploy/run.sh: --resume $resume: no checkpoint '$ckpt' (listed: $(grep -o '"step": *[0-9]*' "$index" | grep -o '[0-9]*$' | tr '\n' ' '))" >&2
+    exit 2
+  fi
+  run_source=(--resume "$(cd "$(dirname "$ckpt")" && pwd)/$(basename "$ckpt")")
+elif [ ! -f "$scenario" ]; then
   echo "deploy/run.sh: scenario file '$scenario' does not exist" >&2
   exit 2
+else
+  run_source=(--scenario "$scenario")
 fi
 # HELIFLEX_NO_BUILD=1: use build/bin as it is (the tests of this script).
 # Only the programs a run starts are built (deploy/test.sh builds the tests and the rest).
@@ -146,7 +171,7 @@ start_run() {
     pids+=($stick)
     space
   fi
-  $(cpu 1) "$bin/heliflex-supervisor" "${common[@]}" "${rt_supervisor[@]}" "${checkpoint_args[@]}" --scenario "$scenario" --out "$out" --run-id "$run_id" \
+  $(cpu 1) "$bin/heliflex-supervisor" "${common[@]}" "${rt_supervisor[@]}" "${checkpoint_args[@]}" "${run_source[@]}" --out "$out" --run-id "$run_id" \
     --require-monitor 2>&1 | tee "$out/logs/supervisor.log" >&2 &
   sup=$!
   pids+=($sup)

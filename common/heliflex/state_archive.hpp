@@ -151,6 +151,9 @@ class StateReader {
 
   void raw(void* data, std::size_t n, std::string_view what);
   bool at_end() const { return pos_ == bytes_.size(); }
+  std::size_t position() const { return pos_; }
+  // The bytes from `from` to the current position (a part of the stream already read).
+  std::string since(std::size_t from) const { return bytes_.substr(from, pos_ - from); }
   const std::string& file() const { return file_; }
   // A ConfigError naming the file and the current path (then `field`).
   [[noreturn]] void fail(std::string_view field, const std::string& what) const;

@@ -140,6 +140,7 @@ ResumedRun resume_run(const std::string& file) {
   CheckpointHeader h;
   StateReader r = open_checkpoint(file, h);
   ResumedRun run;
+  run.checkpoint = file;
   run.step = h.step;
   std::string text, name;
   r("scenario", text);
@@ -160,18 +161,51 @@ ResumedRun resume_run(const std::string& file) {
   if (h.step >= run.models.flight.n_steps)
     r.fail("step", fmt::format("{} is not before the run's end (step {})", h.step,
                                run.models.flight.n_steps));
+  std::size_t from = r.position();
   r.group("controls_model");
   run.models.controls->load_state(r);
+  run.parts.controls = r.since(from);
+  from = r.position();
   r.group("rotor_model");
   run.models.rotor->load_state(r);
+  run.parts.rotor = r.since(from);
+  from = r.position();
   r.group("airframe_model");
   run.models.airframe->load_state(r);
   r("airframe_sample", run.airframe);
+  run.parts.airframe = r.since(from);
   if (run.airframe.step != h.step)
     r.fail("airframe_sample.step",
            fmt::format("{}, the checkpoint is of step {}", run.airframe.step, h.step));
   if (!r.at_end()) r.fail("(end)", "bytes after the last field (not a checkpoint of this build?)");
   return run;
+}
+
+namespace {
+void expect_end(const StateReader& r) {
+  if (!r.at_end()) r.fail("(end)", "bytes after the last field (a part of another model?)");
+}
+}  // namespace
+
+void load_controls_part(const std::string& part, const std::string& what, ControlsModel& m) {
+  StateReader r(part, what);
+  r.group("controls_model");
+  m.load_state(r);
+  expect_end(r);
+}
+void load_rotor_part(const std::string& part, const std::string& what, RotorModel& m) {
+  StateReader r(part, what);
+  r.group("rotor_model");
+  m.load_state(r);
+  expect_end(r);
+}
+void load_airframe_part(const std::string& part, const std::string& what, AirframeModel& m,
+                        AirframeSample& sample) {
+  StateReader r(part, what);
+  r.group("airframe_model");
+  m.load_state(r);
+  r("airframe_sample", sample);
+  expect_end(r);
 }
 
 }  // namespace heliflex

@@ -226,6 +226,15 @@ class RoleLoop {
                                       config_.checkpoint_every_steps()));
       if (config_.checkpoint_every_steps() > 0)
         state_w_.emplace(node_, topic::kModelState, QosClass::kTrim);
+      first_step_ = config_.first_step();
+      if (first_step_ < 0 || first_step_ >= config_.n_steps())
+        throw ConfigError(
+            "RunConfig of run " + run_id_, "first_step",
+            fmt::format("{} is out of range: allowed 0..{}", first_step_, config_.n_steps() - 1));
+      if (first_step_ > 0) {
+        resume_r_.emplace(node_, topic::kResumeState, QosClass::kTrim);
+        ws_.attach_condition(resume_r_->condition());
+      }
       switch (role_) {
         case Role::kControls:
           controls_ = make_controls_model(scenario_);
@@ -266,6 +275,8 @@ class RoleLoop {
     spdlog::info("ready for run {} ({} steps of {} s)", run_id_, n_steps_, config_.dt());
     if (scenario_.trim_type != "none")
       if (const auto rc = trim_loop()) return *rc;
+    if (first_step_ > 0)
+      if (const auto rc = take_resume_state()) return *rc;
     return step_loop();
   }
 
@@ -325,6 +336,7 @@ class RoleLoop {
     };
     need("StepGrant reader", grant_r_.matched(), 1);
     if (state_w_) need("ModelState writer", state_w_->matched(), 1);  // the supervisor
+    if (resume_r_) need("ResumeState reader", resume_r_->matched(), 1);
     if (scenario_.trim_type != "none") {
       need("TrimResult reader", trim_result_r_->matched(), 1);
       if (role_ != Role::kControls) need("TrimPoint reader", trim_point_r_->matched(), 1);
@@ -455,9 +467,11 @@ class RoleLoop {
 
   // Paced runs: the wall-clock start of step k's slot on this host's clock, from the
   // supervisor's grants (StepGrant.wall_elapsed_s; off by a grant's delivery, tens of us).
+  // (A resumed run's first slot is that of its first step.)
   SteadyClock::time_point slot_start(std::int64_t k) const {
-    return anchor_ + std::chrono::duration_cast<SteadyClock::duration>(
-                         std::chrono::duration<double>(static_cast<double>(k) * slot_s_));
+    return anchor_ +
+           std::chrono::duration_cast<SteadyClock::duration>(
+               std::chrono::duration<double>(static_cast<double>(k - first_step_) * slot_s_));
   }
 
   // Checkpoints (RunConfig.checkpoint_every_steps, docs/DESIGN.md §7): this service's part of
@@ -489,7 +503,8 @@ class RoleLoop {
     bool progress = false;
     const double dt = config_.dt();
     if (role_ == Role::kAirframe && !initial_published_ && grant_until_ >= 0) {
-      current_airframe_ = airframe_->initial_state(config_.t0());
+      // A resumed run starts from the checkpoint's sample (take_resume_state).
+      if (first_step_ == 0) current_airframe_ = airframe_->initial_state(config_.t0());
       airframe_out_->write(current_airframe_, run_id_);
       initial_published_ = true;
       progress = true;
@@ -727,6 +742,61 @@ class RoleLoop {
   // On the TrimResult every service turns to the flight from the trim, as heliflex-sim does
   // (flight_scenario, the rotor's clock, the airframe's settled tail inflow). Returns nothing to
   // go on into the step loop, else the exit code.
+  // A resumed run (RunConfig.first_step > 0): this service's part of the checkpoint, from the
+  // supervisor (ResumeState), into its model, before the first step; nothing to go on into the
+  // step loop, else the exit code. Bounded by deadlines.configure_s.
+  std::optional<int> take_resume_state() {
+    const auto deadline =
+        SteadyClock::now() + std::chrono::duration<double>(scenario_.deadlines.configure_s);
+    heliflex::ModelState m;
+    while (!g_stop_requested) {
+      wait_once();
+      peers_.poll();
+      while (resume_r_->take(m)) {
+        if (m.run_id() != run_id_ || m.step() != first_step_) {
+          count_rejected();
+          continue;
+        }
+        if (m.service().to_string() != name_) continue;  // another service's part
+        const std::string part(m.state().begin(), m.state().end());
+        const std::string what = fmt::format("ResumeState of step {} for {}", first_step_, name_);
+        try {
+          switch (role_) {
+            case Role::kControls:
+              load_controls_part(part, what, *controls_);
+              break;
+            case Role::kRotor:
+              load_rotor_part(part, what, *rotor_);
+              break;
+            case Role::kAirframe:
+              load_airframe_part(part, what, *airframe_, current_airframe_);
+              break;
+          }
+        } catch (const ConfigError& e) {
+          spdlog::error("{}", e.what());
+          status_.set_state(heliflex::SERVICE_ERROR, e.what());
+          wait_for_command(heliflex::CMD_ABORT, 5.0);
+          return finish(exit_code::kConfig, "");
+        }
+        next_k_ = first_step_;
+        spdlog::info("resuming at step {} from the checkpoint the supervisor sent", first_step_);
+        return std::nullopt;
+      }
+      if (const auto rc = take_grants()) return *rc;
+      if (const auto rc = supervisor_lost(true)) return *rc;
+      if (SteadyClock::now() > deadline) {
+        const std::string why = fmt::format(
+            "no ResumeState of step {} within {} s "
+            "(deadlines.configure_s)",
+            first_step_, scenario_.deadlines.configure_s);
+        status_.set_state(heliflex::SERVICE_ERROR, why);
+        return finish(exit_code::kPeerFault, why);
+      }
+    }
+    status_.set_state(heliflex::SERVICE_ERROR, "stopped by signal");
+    return finish(exit_code::kSignal, "stopped by signal");
+  }
+
   std::optional<int> trim_loop() {
     std::optional<RotorTrimHold> rotor_hold;
     std::optional<AirframeTrimHold> airframe_hold;
@@ -987,6 +1057,8 @@ class RoleLoop {
   std::optional<Reader<heliflex::TrimPoint, heliflex::TrimPointPubSubType>> trim_point_r_;
   std::optional<Writer<heliflex::TrimEvaluation, heliflex::TrimEvaluationPubSubType>> trim_eval_w_;
   std::optional<Writer<heliflex::ModelState, heliflex::ModelStatePubSubType>> state_w_;
+  std::optional<Reader<heliflex::ModelState, heliflex::ModelStatePubSubType>> resume_r_;
+  std::int64_t first_step_ = 0;  // RunConfig.first_step
   heliflex::ModelState state_msg_;
   std::optional<Reader<heliflex::TrimEvaluation, heliflex::TrimEvaluationPubSubType>> trim_eval_r_;
   fdds::WaitSet ws_;

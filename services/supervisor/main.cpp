@@ -51,9 +51,11 @@ struct RunError {
 class Supervisor {
  public:
   Supervisor(const CommonCli& cli, Scenario s, std::string out_dir, int monitors_required,
-             const std::string& run_id, bool allow_mixed_builds, std::int64_t checkpoint_every)
+             const std::string& run_id, bool allow_mixed_builds, std::int64_t checkpoint_every,
+             std::optional<ResumedRun> resume)
       : s_(std::move(s)),
         checkpoint_every_(checkpoint_every),
+        resume_(std::move(resume)),
         out_dir_(std::move(out_dir)),
         monitors_required_(monitors_required),
         allow_mixed_builds_(allow_mixed_builds),
@@ -74,6 +76,11 @@ class Supervisor {
     report_.run_id = run_id_ = run_id.empty() ? make_run_id() : run_id;
     peers_.set_run(run_id_);
     if (out_dir_.empty()) out_dir_ = "out/" + run_id_;
+    if (resume_) {
+      first_step_ = resume_->step;
+      resume_w_.emplace(node_, topic::kResumeState, QosClass::kTrim);
+      if (resume_->trim) trim_ = resume_->trim;
+    }
     if (checkpoint_every_ > 0) {
       state_r_.emplace(node_, topic::kModelState, QosClass::kTrim);
       ws_.attach_condition(state_r_->condition());
@@ -90,7 +97,7 @@ class Supervisor {
                  s_.dt_s, out_dir_);
     std::optional<RunError> err = discover();
     if (!err) err = configure();
-    if (!err) err = trim();
+    if (!err) err = resume_ ? resume() : trim();
     if (!err) err = step();
     return finish(err);
   }
@@ -202,6 +209,7 @@ class Supervisor {
     c.monitors_required(monitors_required_);
     c.build_id(build_id());
     c.checkpoint_every_steps(checkpoint_every_);
+    c.first_step(first_step_);
     config_w_.write(c);
     config_written_ = true;
     const auto start = SteadyClock::now();
@@ -345,6 +353,49 @@ class Supervisor {
     return std::nullopt;
   }
 
+  // A run resumed from a checkpoint (--resume): the trim it continues from goes out as the
+  // TrimResult (no evaluations: every service turns to the flight from it, as after a trim),
+  // and each service's part of the checkpoint as a ResumeState, once the three readers match.
+  std::optional<RunError> resume() {
+    report_.extra["resumed_from"] = {{"checkpoint", resume_->checkpoint},
+                                     {"step", first_step_},
+                                     {"t_s", static_cast<double>(first_step_) * s_.dt_s}};
+    if (s_.trim_type != "none") {
+      heliflex::TrimResult r;
+      to_idl(*trim_, run_id_, r);
+      trim_result_w_.write(r);
+    }
+    const auto start = SteadyClock::now();
+    while (resume_w_->matched() < 3) {
+      wait_once(20);
+      poll_peers();
+      if (g_stop_requested)
+        return RunError{"supervisor", first_step_, "stopped by signal", exit_code::kSignal};
+      if (auto e = check_peers(false)) return e;
+      if (seconds_since(start) > s_.deadlines.configure_s)
+        return RunError{"supervisor", first_step_,
+                        fmt::format("ResumeState writer matched {} of 3 services within {} s "
+                                    "(deadlines.configure_s)",
+                                    resume_w_->matched(), s_.deadlines.configure_s),
+                        exit_code::kPeerFault};
+    }
+    const std::pair<const char*, const std::string*> parts[] = {
+        {"controls", &resume_->parts.controls},
+        {"rotor", &resume_->parts.rotor},
+        {"airframe", &resume_->parts.airframe}};
+    for (const auto& [who, bytes] : parts) {
+      heliflex::ModelState m;
+      m.run_id(run_id_);
+      m.service(who);
+      m.step(first_step_);
+      m.state().assign(bytes->begin(), bytes->end());
+      resume_w_->write(m);
+    }
+    completed_ = af_last_ = first_step_ - 1;
+    spdlog::info("resuming at step {} from {}", first_step_, resume_->checkpoint);
+    return std::nullopt;
+  }
+
   void grant(std::int64_t until, heliflex::RunCommand cmd) {
     heliflex::StepGrant g;
     g.run_id(run_id_);
@@ -446,7 +497,10 @@ class Supervisor {
     const bool paced = s_.pacing.mode != PacingMode::kAsFastAsPossible;
     const double slot_s = s_.dt_s / factor;
     // Slot k begins at k slot_s after start_ (s).
-    auto slot_begin_s = [slot_s](std::int64_t k) { return static_cast<double>(k) * slot_s; };
+    const std::int64_t first = first_step_;
+    auto slot_begin_s = [slot_s, first](std::int64_t k) {
+      return static_cast<double>(k - first) * slot_s;
+    };
     const int window = s_.window_steps;
     std::vector<SteadyClock::time_point> release(static_cast<std::size_t>(n));
     report_.step_latency_us.reserve(static_cast<std::size_t>(n));
@@ -455,13 +509,14 @@ class Supervisor {
     start_ = SteadyClock::now();
     auto last_progress = start_;
     auto last_done_time = start_;
-    std::int64_t granted = -1;
+    std::int64_t granted = first - 1;
+    bool granted_any = false;
     while (completed_ < n - 1) {
       const std::int64_t target = std::min<std::int64_t>(n - 1, completed_ + window);
       // Grants go out in chunks of half a window: the controls service then publishes a burst
       // that its readers take in one wake-up, instead of one wake-up per step.
       const bool chunk_due =
-          target >= n - 1 || target - granted >= std::max(1, window / 2) || granted < 0;
+          target >= n - 1 || target - granted >= std::max(1, window / 2) || !granted_any;
       if (target > granted && chunk_due) {
         const auto now = SteadyClock::now();
         for (std::int64_t k = granted + 1; k <= target; ++k)
@@ -470,6 +525,7 @@ class Supervisor {
                                                  std::chrono::duration<double>(slot_begin_s(k))))
                     : now;
         granted = target;
+        granted_any = true;
         grant(granted, heliflex::CMD_RUN);
       } else if (seconds_since(last_grant_sent_) > 0.2) {
         grant(granted, heliflex::CMD_RUN);  // periodic resend: late joiners, lost samples
@@ -532,7 +588,7 @@ class Supervisor {
   int finish(const std::optional<RunError>& err) {
     if (start_ != SteadyClock::time_point{} && report_.wall_s == 0)
       report_.wall_s = seconds_since(start_);
-    report_.steps = completed_ + 1;
+    report_.steps = completed_ + 1 - first_step_;  // steps run (from the first)
     report_.sim_time_s = static_cast<double>(report_.steps) * s_.dt_s;
     if (err) {
       report_.status = "error";
@@ -635,6 +691,7 @@ class Supervisor {
 
   Scenario s_;
   std::int64_t checkpoint_every_ = 0;  // steps between checkpoints, 0: none
+  std::optional<ResumedRun> resume_;   // --resume: the checkpoint's run, parts and step
   std::string out_dir_;
   int monitors_required_;
   bool allow_mixed_builds_;
@@ -649,6 +706,8 @@ class Supervisor {
   Reader<heliflex::TrimEvaluation, heliflex::TrimEvaluationPubSubType> trim_eval_r_;
   Writer<heliflex::TrimResult, heliflex::TrimResultPubSubType> trim_result_w_;
   std::optional<Reader<heliflex::ModelState, heliflex::ModelStatePubSubType>> state_r_;
+  std::optional<Writer<heliflex::ModelState, heliflex::ModelStatePubSubType>> resume_w_;
+  std::int64_t first_step_ = 0;
   heliflex::ModelState state_msg_;
   std::map<std::int64_t, CheckpointParts> parts_;  // step -> the parts arrived so far
   std::optional<CheckpointIndex> index_;
@@ -679,7 +738,12 @@ int main(int argc, char** argv) {
   bool require_monitor = false;
   std::string run_id;
   app.add_option("--run-id", run_id, "run id (default: UTC time, pid and a random number)");
-  app.add_option("--scenario", scenario_file, "scenario YAML file")->required();
+  auto* scenario_opt = app.add_option("--scenario", scenario_file, "scenario YAML file");
+  std::string resume_file;
+  app.add_option("--resume", resume_file,
+                 "a checkpoint (RUN/checkpoints/step-<k>.ckpt, of a distributed or an in-process "
+                 "run): run its scenario from step k, every service from its part of it")
+      ->excludes(scenario_opt);
   app.add_option("--out", out_dir, "run folder (default out/<run-id>)");
   int realtime_priority = 0;
   add_realtime_option(app, realtime_priority);
@@ -697,6 +761,8 @@ int main(int argc, char** argv) {
                "warned about and in report.json); default: such a run is refused");
   try {
     app.parse(argc, argv);
+    if (scenario_file.empty() && resume_file.empty())
+      throw CLI::RequiredError("--scenario or --resume");
   } catch (const CLI::ParseError& e) {
     const int rc = app.exit(e);
     return rc == 0 ? exit_code::kOk : exit_code::kConfig;
@@ -706,6 +772,7 @@ int main(int argc, char** argv) {
   if (realtime_priority > 0) apply_realtime(realtime_priority);
   Scenario s;
   std::int64_t checkpoint_every = 0;
+  std::optional<ResumedRun> resume;
   try {
     validate(cli.dds);
     // The step inputs carry run_id as string<64> (idl/heliflex.idl).
@@ -713,7 +780,12 @@ int main(int argc, char** argv) {
       throw ConfigError(
           "(command line)", "--run-id",
           "'" + run_id + "' is not allowed: 1 to 64 characters of A-Z a-z 0-9 - _ . :");
-    s = load_scenario_file(scenario_file);
+    if (!resume_file.empty()) {
+      resume = resume_run(resume_file);  // checks the file; builds the models to read it
+      s = resume->input;
+    } else {
+      s = load_scenario_file(scenario_file);
+    }
     // Every section is checked here, before discovery, against the schema and as the models
     // read it; so is the aircraft file (its blade and aerofoil, the control travel of live
     // controls, the SCAS gains) when this host has it. The services check it all again with
@@ -724,7 +796,7 @@ int main(int argc, char** argv) {
     spdlog::error("{}", e.what());
     if (!out_dir.empty()) {
       RunReport r;
-      r.scenario = scenario_file;
+      r.scenario = scenario_file.empty() ? resume_file : scenario_file;
       r.mode = "distributed";
       r.status = "error";
       r.error_service = "supervisor";
@@ -738,7 +810,7 @@ int main(int argc, char** argv) {
     {
       const int monitors = std::max(require_monitor ? 1 : 0, s.require_monitors);
       Supervisor sup(cli, std::move(s), out_dir, monitors, run_id, allow_mixed_builds,
-                     checkpoint_every);
+                     checkpoint_every, std::move(resume));
       rc = sup.run();
       arm_exit_watchdog(rc);  // the report is written; DDS teardown must not hold the process
     }

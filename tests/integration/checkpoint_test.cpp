@@ -94,6 +94,29 @@ class SimCheckpoint : public RunFixture {
     ASSERT_EQ(sim({"--resume", ckpt.string()}, "resumed"), 0) << log("resumed");
     for (const char* topic : kRecordedTopics)
       EXPECT_EQ(rows_from(out / topic, resume_at), rows_from(dir_ / "resumed" / topic, 0)) << topic;
+
+    // Resumed over DDS (the supervisor sends each service its part), checkpointing on: the
+    // monitor's recording from that step on is the uninterrupted run's, and so are the later
+    // checkpoints.
+    const auto again = dir_ / "dist-resumed";
+    FullRun r2 =
+        start_all("", again, true,
+                  {{"supervisor", {"--resume", ckpt.string(), "--checkpoint-every-s", every_s}}});
+    expect_all_exit(r2, 0, 90);
+    const auto rep = report(again);
+    EXPECT_EQ(rep["resumed_from"]["step"], resume_at);
+    EXPECT_EQ(rep["timing"]["steps"], report(out)["timing"]["steps"].get<long long>() - resume_at);
+    for (const char* topic : {"controls.csv", "airframe_state.csv", "rotor_loads.csv",
+                              "rotor_state.csv", "blade_loads.csv"}) {
+      EXPECT_EQ(rows_from(again / topic, 0), rows_from(out / topic, resume_at)) << topic;
+      EXPECT_EQ(header(again / topic), header(out / topic)) << topic;
+    }
+    for (long long k : steps) {
+      if (k <= resume_at) continue;
+      const std::string name = "step-" + std::to_string(k) + ".ckpt";
+      EXPECT_TRUE(read_file(again / "checkpoints" / name) == read_file(out / "checkpoints" / name))
+          << name << " of the resumed run differs";
+    }
   }
 };
 

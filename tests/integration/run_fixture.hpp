@@ -168,7 +168,9 @@ class RunFixture : public ::testing::Test {
   std::unique_ptr<Process> start_supervisor(const std::filesystem::path& scenario,
                                             const std::filesystem::path& out, bool require_monitor,
                                             const std::vector<std::string>& extra = {}) {
-    std::vector<std::string> a{"--scenario", scenario.string(), "--out", out.string()};
+    // No scenario: the extra arguments say what to run (e.g. --resume CHECKPOINT).
+    std::vector<std::string> a{"--out", out.string()};
+    if (!scenario.empty()) a.insert(a.end(), {"--scenario", scenario.string()});
     if (require_monitor) a.push_back("--require-monitor");
     a.insert(a.end(), extra.begin(), extra.end());
     return start("supervisor", a);

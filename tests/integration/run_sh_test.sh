@@ -3,7 +3,9 @@
 # ends ok, the services say which priority they got (SCHED_FIFO as root, else the refusal), and
 # the recordings equal heliflex-sim's (with --record and --format hdf5 passed to the monitor,
 # converted back to CSV). This run puts the services on shared memory (HELIFLEX_TRANSPORT=shm,
-# as run.sh's header says; the monitor stays on loopback UDP); the others use the default.
+# as run.sh's header says; the monitor stays on loopback UDP); the others use the default. It
+# writes checkpoints (--checkpoint-every-s), and --resume RUN:STEP runs it again from one, in
+# real time, into the same recordings from that step on.
 # Usage: run_sh_test.sh SOURCE_DIR DOMAIN
 set -euo pipefail
 src="$1"
@@ -22,7 +24,8 @@ verification: {mass1_kg: 1, mass2_kg: 2, stiffness_n_m: 400, x2_m: 0.05}
 controls: {inputs: [{control: aux0, shape: step, start_s: 0, amplitude: 10}]}
 YAML
 out="$(HELIFLEX_NO_BUILD=1 HELIFLEX_TRANSPORT=shm timeout 120 "$src/deploy/run.sh" "$work/s.yaml" \
-  --domain "$domain" --realtime --pin --record rotor_loads=every:5 --format hdf5 2>"$work/run.log" | tail -1)"
+  --domain "$domain" --realtime --pin --record rotor_loads=every:5 --format hdf5 \
+  --checkpoint-every-s 0.1 2>"$work/run.log" | tail -1)"
 grep -q '"status": "ok"' "$out/report.json" || { echo "run failed:"; cat "$out/report.json"; tail -20 "$work/run.log"; exit 1; }
 for svc in rotor airframe controls supervisor; do
   grep -q "DDS domain $domain: shared memory and loopback UDP" "$out/logs/$svc.log" ||
@@ -48,6 +51,26 @@ for f in controls.csv airframe_state.csv rotor_loads.csv rotor_state.csv; do
   cmp -s "$out/$f" "$work/sim/$f" || { echo "$f differs from heliflex-sim"; exit 1; }
 done
 echo "deploy/run.sh --realtime --pin: ok"
+
+[ -f "$out/checkpoints/step-400.ckpt" ] || { echo "--checkpoint-every-s 0.1: no step-400.ckpt"; ls "$out/checkpoints"; exit 1; }
+resumed="$(HELIFLEX_NO_BUILD=1 timeout 120 "$src/deploy/run.sh" --resume "$out:300" --domain "$domain" \
+  2>"$work/resume.log" | tail -1)"
+first="$out"
+out="$out $resumed"
+grep -q '"status": "ok"' "$resumed/report.json" || { echo "resumed run failed:"; cat "$resumed/report.json"; tail -20 "$work/resume.log"; exit 1; }
+grep -q '"step": 300' "$resumed/report.json" || { echo "report.json: no resumed_from step 300"; exit 1; }
+for f in controls.csv airframe_state.csv rotor_state.csv; do
+  cmp -s <(awk -F, 'NR == 1 || $1 >= 300' "$work/sim/$f") "$resumed/$f" ||
+    { echo "$f: the resumed run differs from step 300 on"; exit 1; }
+done
+# Refused by name: a folder without checkpoints, a step without one.
+for bad in "$work" "$first:123"; do
+  if HELIFLEX_NO_BUILD=1 "$src/deploy/run.sh" --resume "$bad" --domain "$domain" >/dev/null 2>"$work/bad.log"; then
+    echo "--resume $bad: accepted"; exit 1
+  fi
+  grep -q "deploy/run.sh: --resume $bad" "$work/bad.log" || { echo "--resume $bad: no message"; cat "$work/bad.log"; exit 1; }
+done
+echo "deploy/run.sh --checkpoint-every-s, --resume RUN:STEP: ok"
 
 # A live run flown by --pilot SCRIPT: the stick plays it, the controls fly it, the run ends ok
 # and its controls replay byte-identically in heliflex-sim.

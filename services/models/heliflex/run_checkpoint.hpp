@@ -76,12 +76,20 @@ std::size_t write_run_checkpoint(const std::string& path, const RunCheckpointSou
                                  std::int64_t step, const AirframeSample& airframe);
 
 struct ResumedRun {
-  std::int64_t step = 0;  // the next step to compute
+  std::string checkpoint;  // the file
+  std::int64_t step = 0;   // the next step to compute
   Scenario input;
   std::optional<TrimSolution> trim;  // controls, attitude and tail inflow only (no rotor)
   FlightModels models;               // with the checkpoint's states loaded
   AirframeSample airframe;           // sample of `step`
+  CheckpointParts parts;             // each role's part as it is in the file (distributed resume)
 };
+// Loads a role's part (as a ModelState carries it) into its model: ConfigError naming `what`
+// and the field for a part of another model. The airframe's also sets `sample` (of its step).
+void load_controls_part(const std::string& part, const std::string& what, ControlsModel& m);
+void load_rotor_part(const std::string& part, const std::string& what, RotorModel& m);
+void load_airframe_part(const std::string& part, const std::string& what, AirframeModel& m,
+                        AirframeSample& sample);
 // Reads a checkpoint and builds the run's models in its state. ConfigError naming the file and
 // the field for another format, another build, a changed scenario, another model, truncation.
 ResumedRun resume_run(const std::string& checkpoint);

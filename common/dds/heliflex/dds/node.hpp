@@ -43,6 +43,7 @@ inline constexpr const char* kTrimPoint = "heliflex/TrimPoint";
 inline constexpr const char* kTrimEvaluation = "heliflex/TrimEvaluation";
 inline constexpr const char* kTrimResult = "heliflex/TrimResult";
 inline constexpr const char* kModelState = "heliflex/ModelState";
+inline constexpr const char* kResumeState = "heliflex/ResumeState";
 inline constexpr const char* kRunSummary = "heliflex/RunSummary";
 inline constexpr const char* kStepInputRequest = "heliflex/StepInputRequest";
 inline constexpr const char* kPilotInput = "heliflex/PilotInput";
