@@ -51,11 +51,12 @@ class Secure : public RunFixture {
   // participants log "No key material yet" for ever), so the supervisor reports a start-up
   // error (step -1, a service missing or not ready). Such a start-up is retried, at most 4 times
   // in all (deploy/run.sh --secure: 3); every other failure counts.
-  FullRun start_secure(const std::filesystem::path& scenario, const std::string& name) {
+  FullRun start_secure(const std::filesystem::path& scenario, const std::string& name,
+                       const std::map<std::string, std::vector<std::string>>& extra = {}) {
     for (int attempt = 1;; ++attempt) {
       const auto out = dir_ / name;
       std::filesystem::remove_all(out);
-      FullRun r = start_all(scenario, out);
+      FullRun r = start_all(scenario, out, true, extra);
       // Until the run is under way (rows recorded) or the supervisor has ended it.
       const auto t0 = std::chrono::steady_clock::now();
       while (count_lines(out / "controls.csv") < 50 && !r.supervisor->wait_for(0.05) &&
@@ -81,15 +82,27 @@ class Secure : public RunFixture {
   }
 };
 
-// With security on the run completes and its recordings are byte-identical to heliflex-sim.
+// With security on the run completes and its recordings are byte-identical to heliflex-sim;
+// its checkpoints go through (ModelState, ResumeState are permitted) and a secure run resumed
+// from one records the same from that step on.
 TEST_F(Secure, ResultsUnchangedBySecurity) {
   init(125, "udp");
   make_certs();
   const auto sc = write_scenario("s.yaml", two_mass_scenario(0.5));
-  FullRun r = start_secure(sc, "run");
+  FullRun r = start_secure(sc, "run", {{"supervisor", {"--checkpoint-every-s", "0.25"}}});
   expect_all_exit(r, 0);
   EXPECT_EQ(report(dir_ / "run")["status"], "ok") << log("supervisor");
   expect_same_as_sim(sc, "run");
+  const auto ckpt = dir_ / "run" / "checkpoints" / "step-250.ckpt";
+  ASSERT_TRUE(std::filesystem::exists(ckpt)) << log("supervisor");
+  FullRun again = start_secure("", "resumed", {{"supervisor", {"--resume", ckpt.string()}}});
+  expect_all_exit(again, 0);
+  const std::string rows = read_file(dir_ / "resumed" / "controls.csv");
+  const std::string all = read_file(dir_ / "run" / "controls.csv");
+  ASSERT_FALSE(rows.empty());
+  const std::string from_header = rows.substr(rows.find('\n') + 1);
+  EXPECT_EQ(all.substr(all.size() - from_header.size()), from_header);
+  EXPECT_EQ(from_header.substr(0, 4), "250,");
 }
 
 // During a secure run: a participant without a certificate reads nothing and its control
