@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -134,6 +135,72 @@ void CheckpointIndex::add(std::int64_t step, const std::string& path, std::size_
   std::error_code ec;
   std::filesystem::rename(tmp, file, ec);
   if (ec) throw ConfigError(file.string(), "(file)", "cannot write: " + ec.message());
+}
+
+CheckpointWriterThread::CheckpointWriterThread(std::string run_dir, Scenario input,
+                                               std::int64_t every_steps)
+    : dir_(std::move(run_dir)),
+      input_(std::move(input)),
+      index_(dir_, every_steps, input_.dt_s),
+      thread_([this] { loop(); }) {}
+
+CheckpointWriterThread::~CheckpointWriterThread() {
+  {
+    std::lock_guard lk(m_);
+    stop_ = true;
+  }
+  cv_.notify_all();
+  thread_.join();
+}
+
+void CheckpointWriterThread::set_trim(const TrimSolution& t) {
+  std::lock_guard lk(m_);
+  trim_ = t;
+  trim_->rotor.reset();  // only its values are written
+}
+
+void CheckpointWriterThread::submit(std::int64_t step, CheckpointParts parts) {
+  {
+    std::lock_guard lk(m_);
+    jobs_.emplace_back(step, std::move(parts));
+  }
+  cv_.notify_all();
+}
+
+nlohmann::json CheckpointWriterThread::finish() {
+  std::unique_lock lk(m_);
+  cv_.wait(lk, [this] { return jobs_.empty() && !busy_; });
+  if (error_) std::rethrow_exception(error_);
+  return index_.json();
+}
+
+void CheckpointWriterThread::loop() {
+  std::unique_lock lk(m_);
+  while (true) {
+    cv_.wait(lk, [this] { return stop_ || !jobs_.empty(); });
+    if (jobs_.empty()) return;  // stop_ and nothing left
+    auto job = std::move(jobs_.front());
+    jobs_.pop_front();
+    busy_ = true;
+    const std::optional<TrimSolution> trim = trim_;
+    lk.unlock();
+    std::exception_ptr err;
+    try {
+      const auto t0 = std::chrono::steady_clock::now();
+      const std::string path = checkpoint_path(dir_, job.first);
+      const std::size_t bytes =
+          write_run_checkpoint(path, input_, trim ? &*trim : nullptr, job.first, job.second);
+      const double ms =
+          std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+      index_.add(job.first, path, bytes, ms);  // finish() reads it only once this thread is idle
+    } catch (...) {
+      err = std::current_exception();
+    }
+    lk.lock();
+    if (err && !error_) error_ = err;
+    busy_ = false;
+    cv_.notify_all();
+  }
 }
 
 ResumedRun resume_run(const std::string& file) {

@@ -84,7 +84,7 @@ class Supervisor {
     if (checkpoint_every_ > 0) {
       state_r_.emplace(node_, topic::kModelState, QosClass::kTrim);
       ws_.attach_condition(state_r_->condition());
-      index_.emplace(out_dir_, checkpoint_every_, s_.dt_s);
+      writer_.emplace(out_dir_, s_, checkpoint_every_);
     }
     report_.scenario = s_.name;
     report_.mode = "distributed";
@@ -436,12 +436,9 @@ class Supervisor {
         ++it;
         continue;
       }
-      const auto t0 = SteadyClock::now();
-      const std::string path = checkpoint_path(out_dir_, it->first);
-      const std::size_t bytes =
-          write_run_checkpoint(path, s_, trim_ ? &*trim_ : nullptr, it->first, p);
-      index_->add(it->first, path, bytes, seconds_since(t0) * 1e3);
-      spdlog::info("checkpoint of step {}: {} ({} bytes)", it->first, path, bytes);
+      if (!trim_set_ && trim_) writer_->set_trim(*trim_);
+      trim_set_ = true;
+      writer_->submit(it->first, std::move(it->second));  // written on the writer's thread
       it = parts_.erase(it);
     }
   }
@@ -665,8 +662,13 @@ class Supervisor {
     if (peers_.stale_samples() > 0)
       spdlog::warn("ignored {} status samples of processes serving other runs",
                    peers_.stale_samples());
-    if (index_) {
-      report_.extra["checkpoints"] = index_->json();
+    if (writer_) {
+      try {
+        report_.extra["checkpoints"] = writer_->finish();
+      } catch (const std::exception& e) {
+        spdlog::error("checkpoint: {}", e.what());
+        report_.extra["checkpoints"] = {{"error", e.what()}};
+      }
       if (!parts_.empty())
         spdlog::warn("{} checkpoints incomplete at the end (not every service's part arrived)",
                      parts_.size());
@@ -710,7 +712,8 @@ class Supervisor {
   std::int64_t first_step_ = 0;
   heliflex::ModelState state_msg_;
   std::map<std::int64_t, CheckpointParts> parts_;  // step -> the parts arrived so far
-  std::optional<CheckpointIndex> index_;
+  std::optional<CheckpointWriterThread> writer_;
+  bool trim_set_ = false;
   std::optional<TrimSolution> trim_;  // converged: what the flight continues from
   unsigned long long rejected_states_ = 0;
   fdds::WaitSet ws_;

@@ -6,11 +6,16 @@
 #pragma once
 
 #include <array>
+#include <condition_variable>
 #include <cstdint>
+#include <deque>
+#include <exception>
 #include <memory>
+#include <mutex>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
+#include <thread>
 
 #include "heliflex/models.hpp"
 #include "heliflex/trim.hpp"
@@ -63,6 +68,33 @@ class CheckpointIndex {
   std::string dir_;
   double dt_s_;
   nlohmann::json index_;
+};
+
+// Writes checkpoints on a thread of its own (the supervisor: a file's fsync takes 1-15 ms, which
+// its loop must not wait for between grants), in the order submitted, and keeps the index.
+class CheckpointWriterThread {
+ public:
+  CheckpointWriterThread(std::string run_dir, Scenario input, std::int64_t every_steps);
+  ~CheckpointWriterThread();  // waits for what was submitted
+  CheckpointWriterThread(const CheckpointWriterThread&) = delete;
+  CheckpointWriterThread& operator=(const CheckpointWriterThread&) = delete;
+  void set_trim(const TrimSolution& t);  // before the first submit
+  void submit(std::int64_t step, CheckpointParts parts);
+  // Waits until every submitted checkpoint is written; the index; throws what a write threw.
+  nlohmann::json finish();
+
+ private:
+  void loop();
+  std::string dir_;
+  Scenario input_;
+  std::optional<TrimSolution> trim_;
+  CheckpointIndex index_;
+  std::mutex m_;
+  std::condition_variable cv_;
+  std::deque<std::pair<std::int64_t, CheckpointParts>> jobs_;
+  bool stop_ = false, busy_ = false;
+  std::exception_ptr error_;
+  std::thread thread_;
 };
 
 // What heliflex-sim keeps to write checkpoints of one run.
