@@ -89,9 +89,27 @@ RotorTrimHold::RotorTrimHold(const Scenario& s, RotorModel& rotor, const TrimOpt
   const rotor::RotorInstallation inst = rotor_installation(s);
   revolution_s_ = 2 * kPi / inst.omega;
   out_ = rotor_.make_output();
+  saved_[0] = save();
 }
 
-RotorHeld RotorTrimHold::evaluate(const TrimPointSpec& p) {
+RotorTrimHold::Saved RotorTrimHold::save() const {
+  StateWriter w;
+  rotor_.save_state(w);
+  return {w.bytes(), t_, k_};
+}
+
+RotorHeld RotorTrimHold::evaluate(const TrimPointSpec& p, long long eval_id) {
+  if (p.start_from >= 0) {
+    const auto it = saved_.find(p.start_from);
+    if (it == saved_.end())
+      throw std::invalid_argument(
+          fmt::format("trim evaluation {}: no kept state of evaluation {} to start from", eval_id,
+                      p.start_from));
+    StateReader r(it->second.state, "trim state");
+    rotor_.load_state(r);
+    t_ = it->second.t;
+    k_ = it->second.k;
+  }
   const AirframeSample a = held_airframe_sample(p);
   ControlSample c;
   c.theta0 = p.controls[0];
@@ -132,6 +150,11 @@ RotorHeld RotorTrimHold::evaluate(const TrimPointSpec& p) {
   r.induced_power = avg[13];
   r.profile_power = avg[14];
   r.multiblade = out_.state.multiblade;
+  saved_[eval_id] = save();
+  // The solver starts from at most a line search back, the derivatives and the flight from
+  // the trim's own evaluation, 21 evaluations back: the newest kKept are enough (the main job's
+  // rotor: 43 KB each).
+  while (saved_.size() > kKept + 1) saved_.erase(std::next(saved_.begin()));
   r.periodic = r.revolutions < opt_.max_revolutions;
   return r;
 }
@@ -177,7 +200,8 @@ InProcessTrimEvaluator::InProcessTrimEvaluator(const Scenario& s, const TrimOpti
 
 HeldEvaluation InProcessTrimEvaluator::evaluate(const TrimPointSpec& p) {
   HeldEvaluation e;
-  e.rotor = rotor_hold_.evaluate(p);
+  e.eval_id = next_id_++;
+  e.rotor = rotor_hold_.evaluate(p, e.eval_id);
   e.airframe = airframe_hold_.evaluate(p, e.rotor);
   return e;
 }
@@ -230,11 +254,16 @@ int central_differences(const Scenario& s, const TrimSolution& trim, TrimEvaluat
   const TrimPointSpec p0 = trim_point(s, {trim.controls[0], trim.controls[1], trim.controls[2],
                                           trim.controls[3], trim.pitch, trim.roll});
   int evaluations = 0;
-  auto at = [&](const TrimPointSpec& p) {
+  // Every perturbed point starts from the rotor settled at the trim (history-free: the columns'
+  // order does not matter).
+  long long start = trim.eval_id;
+  auto at = [&](TrimPointSpec p) {
     ++evaluations;
-    return measure(ev.evaluate(p));
+    p.start_from = start;
+    const HeldEvaluation e = ev.evaluate(p);
+    return std::make_pair(measure(e), e.eval_id);
   };
-  at(p0);                                                      // settle the rotor at the trim
+  start = at(p0).second;  // settle the rotor at the trim, from the trim's own evaluation
   const double dstate[6] = {0.5, 0.5, 0.5, 0.02, 0.02, 0.02};  // m/s, rad/s
   for (int j = 0; j < 6; ++j) {
     TrimPointSpec sp = p0, sm = p0;
@@ -245,14 +274,14 @@ int central_differences(const Scenario& s, const TrimSolution& trim, TrimEvaluat
       sp.rates(j - 3) += dstate[j];
       sm.rates(j - 3) -= dstate[j];
     }
-    state.col(j) = (at(sp) - at(sm)) / (2 * dstate[j]);
+    state.col(j) = (at(sp).first - at(sm).first) / (2 * dstate[j]);
   }
   const double dc = 0.5 * kPi / 180;
   for (int j = 0; j < 4; ++j) {
     TrimPointSpec cp = p0, cm = p0;
     cp.controls[static_cast<std::size_t>(j)] += dc;
     cm.controls[static_cast<std::size_t>(j)] -= dc;
-    control.col(j) = (at(cp) - at(cm)) / (2 * dc);
+    control.col(j) = (at(cp).first - at(cm).first) / (2 * dc);
   }
   return evaluations;
 }
@@ -287,19 +316,24 @@ DerivativeParts derivative_parts(const Scenario& s, const TrimSolution& trim,
 Derivatives stability_derivatives(const Scenario& s, const TrimSolution& trim,
                                   const TrimOptions& opt) {
   InProcessTrimEvaluator ev(s, opt);
-  return stability_derivatives(s, trim, ev);
+  TrimSolution t = trim;
+  t.eval_id = -1;  // the trim's evaluation is another evaluator's: settle from this rotor as built
+  return stability_derivatives(s, t, ev);
 }
 
 namespace {
 // Globally convergent Newton-Raphson: forward-difference Jacobian, backtracking line search on
 // the residual norm. Returns the last accepted iterate and its residual; logs one line per
 // iteration into sol.log and sets converged / iterations.
-template <int N, class F>
-Eigen::Matrix<double, N, 1> newton(F&& residual, Eigen::Matrix<double, N, 1> x,
+// `accept()` is called after each evaluation the solver takes as its iterate (the first, and
+// the accepted trial of each line search): the evaluations after it start from its end state.
+template <int N, class F, class Accept>
+Eigen::Matrix<double, N, 1> newton(F&& residual, Accept&& accept, Eigen::Matrix<double, N, 1> x,
                                    const TrimOptions& opt, TrimSolution& sol,
                                    Eigen::Matrix<double, N, 1>& r) {
   using V = Eigen::Matrix<double, N, 1>;
   r = residual(x);
+  accept();
   for (int it = 0; it < opt.max_iterations; ++it) {
     sol.log.push_back(fmt::format("iteration {}: |r| = {:.3e}", it, r.norm()));
     if (r.norm() < opt.tolerance) {
@@ -323,6 +357,7 @@ Eigen::Matrix<double, N, 1> newton(F&& residual, Eigen::Matrix<double, N, 1> x,
     }
     x = xn;
     r = rn;
+    accept();  // the last evaluation was xn's
     sol.iterations = it + 1;
   }
   if (!sol.converged && r.norm() < opt.tolerance) sol.converged = true;
@@ -333,18 +368,23 @@ Eigen::Matrix<double, N, 1> newton(F&& residual, Eigen::Matrix<double, N, 1> x,
 TrimSolution trim_free_flight(const Scenario& s, TrimEvaluator& ev, const TrimOptions& opt) {
   TrimSolution sol;
   HeldEvaluation last;
+  long long start = -1;  // the first evaluation starts from the rotor as it is
   auto residual = [&](const Vec6& v) {
     ++sol.evaluations;
-    last = ev.evaluate(trim_point(s, {v(0), v(1), v(2), v(3), v(4), v(5)}));
+    TrimPointSpec p = trim_point(s, {v(0), v(1), v(2), v(3), v(4), v(5)});
+    p.start_from = start;
+    last = ev.evaluate(p);
     return Vec6(last.airframe.residual);
   };
+  auto accept = [&] { start = last.eval_id; };
   const auto g = trim_initial_guess(s);
   Vec6 x;
   for (int i = 0; i < 6; ++i) x(i) = g[static_cast<std::size_t>(i)];
   Vec6 r;
-  x = newton<6>(residual, x, opt, sol, r);
-  // The final state of the evaluator is the last accepted iterate.
+  x = newton<6>(residual, accept, x, opt, sol, r);
+  // The solution once more, from the last accepted iterate: the state the flight continues from.
   residual(x);
+  sol.eval_id = last.eval_id;
   sol.residual_norm = r.norm();
   for (int i = 0; i < 4; ++i) sol.controls[static_cast<std::size_t>(i)] = x(i);
   sol.pitch = x(4);
@@ -377,8 +417,10 @@ TrimRun trim_for_flight(const Scenario& s, TrimEvaluator& ev, const TrimOptions&
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
     // Back to the trim: the flight continues from the rotor settled there.
     const TrimSolution& t = run.trim;
-    const HeldEvaluation e = ev.evaluate(trim_point(
-        s, {t.controls[0], t.controls[1], t.controls[2], t.controls[3], t.pitch, t.roll}));
+    TrimPointSpec p = trim_point(
+        s, {t.controls[0], t.controls[1], t.controls[2], t.controls[3], t.pitch, t.roll});
+    p.start_from = t.eval_id;  // from the trim's own evaluation, as the derivatives' first point
+    const HeldEvaluation e = ev.evaluate(p);
     run.trim.tail_inflow = e.airframe.tail_inflow;
   }
   return run;
@@ -439,10 +481,15 @@ TrimSolution trim_wind_tunnel(const Scenario& s, TrimEvaluator& ev, const TrimOp
   const Eigen::Vector3d hub_velocity = wind_tunnel_velocity(s);
   TrimSolution sol;
   RotorHeld last;
+  long long start = -1, last_id = 0;  // the first evaluation starts from the rotor as it is
   // One held evaluation: the rotor marched to 1P, hub loads averaged over a revolution.
   auto residual = [&](const Vec3d& x) {
     ++sol.evaluations;
-    last = ev.evaluate(wind_tunnel_point(hub_velocity, {x(0), x(1), x(2)})).rotor;
+    TrimPointSpec p = wind_tunnel_point(hub_velocity, {x(0), x(1), x(2)});
+    p.start_from = start;
+    const HeldEvaluation e = ev.evaluate(p);
+    last = e.rotor;
+    last_id = e.eval_id;
     const double m_scale = thrust_target * R;
     return Vec3d((last.hub_force_o.z() - thrust_target) / thrust_target,
                  (last.hub_moment_o.x() - w.hub_moment_x) / m_scale,
@@ -454,8 +501,10 @@ TrimSolution trim_wind_tunnel(const Scenario& s, TrimEvaluator& ev, const TrimOp
   // Residuals are relative (thrust) and per T R (moments): a tighter tolerance than free flight.
   TrimOptions o = opt;
   o.tolerance = std::min(opt.tolerance, 1e-3);
-  x = newton<3>(residual, x, o, sol, r);
+  x = newton<3>(
+      residual, [&] { start = last_id; }, x, o, sol, r);
   r = residual(x);
+  sol.eval_id = last_id;
   sol.residual_norm = r.norm();
   sol.controls = {x(0), x(1), x(2), 0.0};
   sol.pitch = w.shaft_angle;

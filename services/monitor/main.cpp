@@ -357,12 +357,13 @@ class Monitor {
       if (!keep(p.run_id(), 0, all_finite(p))) continue;
       open_once(trim_points_, "trim_points.csv",
                 "eval_id,theta0[rad],theta1s[rad],theta1c[rad],theta0tr[rad],u[m/s],v[m/s],"
-                "w[m/s],p[rad/s],q[rad/s],r[rad/s],phi[rad],theta[rad],psi[rad]");
+                "w[m/s],p[rad/s],q[rad/s],r[rad/s],phi[rad],theta[rad],psi[rad],start_from");
       line = std::to_string(p.eval_id());
       append_csv_all(line, p.controls());
       append_csv_all(line, p.velocity());
       append_csv_all(line, p.rates());
       append_csv_all(line, p.euler());
+      line += "," + std::to_string(p.start_from());
       trim_points_->row(line);
     }
     heliflex::TrimEvaluation e;

@@ -216,6 +216,7 @@ void to_idl(const TrimPointSpec& p, const std::string& run_id, long long eval_id
   m.velocity() = to_array(p.velocity);
   m.rates() = to_array(p.rates);
   m.euler() = {p.roll, p.pitch, 0.0};
+  m.start_from(p.start_from);
 }
 
 TrimPointSpec from_idl(const heliflex::TrimPoint& m) {
@@ -225,6 +226,7 @@ TrimPointSpec from_idl(const heliflex::TrimPoint& m) {
   p.rates = to_vec3(m.rates());
   p.roll = m.euler()[0];
   p.pitch = m.euler()[1];
+  p.start_from = m.start_from();
   return p;
 }
 

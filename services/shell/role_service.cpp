@@ -844,7 +844,7 @@ class RoleLoop {
         ++evaluations;
         const TrimPointSpec p = from_idl(point);
         if (rotor_hold) {
-          const RotorHeld r = rotor_hold->evaluate(p);
+          const RotorHeld r = rotor_hold->evaluate(p, point.eval_id());
           to_idl(r, run_id_, point.eval_id(), eval);
           trim_eval_w_->write(eval);
         } else {

@@ -306,7 +306,7 @@ class Supervisor {
     if (!rotor->periodic)
       spdlog::warn("trim evaluation {}: rotor not 1P-periodic after {} revolutions", eval_id_,
                    rotor->revolutions);
-    return {*rotor, *airframe};
+    return {*rotor, *airframe, eval_id_};
   }
 
   class DdsTrimEvaluator final : public TrimEvaluator {

@@ -16,6 +16,7 @@
 #include "heliflex/models.hpp"
 #include "heliflex/rotor/rotor_role.hpp"
 #include "heliflex/state_archive.hpp"
+#include "heliflex/trim.hpp"
 
 namespace heliflex {
 namespace {
@@ -305,6 +306,66 @@ TEST(ModelState, LoadRefusesAnotherFidelityNamingTheField) {
     EXPECT_NE(std::string(e.what()).find("9 values here, this model has 12"), std::string::npos)
         << e.what();
   }
+}
+
+}  // namespace
+}  // namespace heliflex
+
+namespace heliflex {
+namespace {
+
+// Issue 16 item 4: every trim evaluation starts from a named, stored state, so its answer
+// depends only on its point and that start. The six state columns of a Jacobian evaluated in
+// the opposite order, by a fresh evaluator, give bit-identical answers.
+TEST(HistoryFreeTrim, JacobianColumnsInAnyOrderGiveIdenticalAnswers) {
+  const Scenario s = bo105("modes_per_dof: 3, elements: 12");
+  const TrimOptions opt = trim_options(s);
+  const auto g = trim_initial_guess(s);
+  const TrimPointSpec p0 = trim_point(s, g);
+  auto columns = [&](bool reverse) {
+    InProcessTrimEvaluator ev(s, opt);
+    const HeldEvaluation base = ev.evaluate(p0);  // from the rotor as built
+    std::vector<HeldEvaluation> out(6);
+    for (int n = 0; n < 6; ++n) {
+      const int j = reverse ? 5 - n : n;
+      TrimPointSpec p = p0;
+      if (j < 3)
+        p.velocity(j) += 0.5;
+      else
+        p.rates(j - 3) += 0.02;
+      p.start_from = base.eval_id;
+      out[static_cast<std::size_t>(j)] = ev.evaluate(p);
+    }
+    return out;
+  };
+  const auto a = columns(false), b = columns(true);
+  for (std::size_t j = 0; j < 6; ++j) {
+    EXPECT_EQ(a[j].rotor.force, b[j].rotor.force) << "column " << j;
+    EXPECT_EQ(a[j].rotor.moment, b[j].rotor.moment) << "column " << j;
+    EXPECT_EQ(a[j].rotor.power, b[j].rotor.power) << "column " << j;
+    EXPECT_EQ(a[j].rotor.revolutions, b[j].rotor.revolutions) << "column " << j;
+    EXPECT_EQ(a[j].airframe.residual, b[j].airframe.residual) << "column " << j;
+  }
+  // Not trivially equal: the columns differ from each other.
+  EXPECT_NE(a[0].rotor.force, a[1].rotor.force);
+}
+
+// Without a named start the rotor runs on from the previous evaluation (the order matters):
+// the property above is the start's doing.
+TEST(HistoryFreeTrim, WithoutANamedStartTheOrderMatters) {
+  const Scenario s = bo105("modes_per_dof: 3, elements: 12");
+  const auto g = trim_initial_guess(s);
+  const TrimPointSpec p0 = trim_point(s, g);
+  TrimPointSpec p1 = p0, p2 = p0;
+  p1.velocity(0) += 0.5;
+  p2.rates(1) += 0.02;
+  InProcessTrimEvaluator a(s), b(s);
+  a.evaluate(p0);
+  b.evaluate(p0);
+  const HeldEvaluation a1 = a.evaluate(p1);
+  b.evaluate(p2);
+  const HeldEvaluation b1 = b.evaluate(p1);
+  EXPECT_NE(a1.rotor.force, b1.rotor.force);
 }
 
 }  // namespace

@@ -193,9 +193,9 @@ TEST(TrimBo105, DerivativesAgainstTable1) {
 // Then which part of the model sets each derivative (issue 17 item 5): the same central
 // differences part by part (rotor hub loads, fuselage fits, horizontal stabiliser, fin, tail
 // rotor, gravity). Asserted: the parts sum to the derivatives of the whole, each within 2 % of
-// its magnitude or 0.005. The two are separate passes, and each rotor evaluation starts from the
-// state the last one left (issue 16), so they differ a little: Lw 0.0413 and 0.0385. The table
-// it prints is docs/DESIGN.md section 4's, "Where Table 1's outliers come from".
+// its magnitude or 0.005. The two are separate passes, each starting from the trim's own
+// evaluation (history-free, issue 16), so they take the same evaluations. The table it prints is
+// docs/DESIGN.md section 4's, "Where Table 1's outliers come from".
 TEST(TrimBo105, DerivativesAgainstTable1FullFidelity) {
   const Scenario s = trim80(
       "modes_per_dof: 6, elements: 20, inflow_states: 62, modal_damping: 0.05, "

@@ -10,6 +10,7 @@
 
 #include <Eigen/Dense>
 #include <array>
+#include <map>
 #include <memory>
 #include <optional>
 #include <string>
@@ -38,6 +39,7 @@ struct TrimSolution {
   double total_power_w() const { return power_w + tail_rotor_power_w; }  // main and tail rotor
   std::array<double, 6> multiblade{};  // rad: beta0, beta1c, beta1s, zeta0, zeta1c, zeta1s
   std::vector<std::string> log;        // one line per iteration
+  long long eval_id = -1;              // its evaluation, where the derivatives start (-1: unknown)
   // The rotor as it ended the last evaluation (1P-periodic at the trim), its internal clock,
   // and the settled tail-rotor inflow: a time run can continue from them without a transient.
   std::shared_ptr<RotorModel> rotor;
@@ -59,6 +61,11 @@ struct TrimPointSpec {
   Eigen::Vector3d velocity = Eigen::Vector3d::Zero();  // m/s, u v w, fus axes
   Eigen::Vector3d rates = Eigen::Vector3d::Zero();     // rad/s, p q r
   double roll = 0, pitch = 0;                          // rad (heading 0)
+  // Where the rotor starts (history-free trim): the end state of evaluation `start_from` (its
+  // state and clock, kept as a value), 0 the rotor as it was built, -1 wherever the rotor is
+  // (the end of the previous evaluation). The solver and the derivatives name theirs, so that an
+  // evaluation's answer depends only on its point and its start, not on the order asked.
+  long long start_from = -1;
 };
 // The rotor's answer: hub loads averaged over the last revolution once the multiblade
 // coordinates are 1P-periodic (a TrimEvaluation of service "rotor").
@@ -93,6 +100,7 @@ inline constexpr std::array<const char*, 6> kAirframePartNames = {
 struct HeldEvaluation {
   RotorHeld rotor;
   AirframeHeld airframe;
+  long long eval_id = 0;  // 1, 2, ... per evaluator: what a later TrimPointSpec::start_from names
 };
 
 // The held straight-flight state of trim unknowns x = [controls(4), pitch, roll] at the
@@ -100,19 +108,31 @@ struct HeldEvaluation {
 TrimPointSpec trim_point(const Scenario& s, const std::array<double, 6>& x);
 
 // The rotor service's part: marches `rotor` under held controls and airframe one revolution at a
-// time until 1P-periodic; its clock runs on across evaluations.
+// time until 1P-periodic, from the start the point names (TrimPointSpec::start_from), and keeps
+// the end state of evaluation `eval_id` (the rotor's state and clock, as a value) for later
+// points to start from: the rotor as built and the newest kKept evaluations' (older ones are
+// not asked for by the solver or the derivatives); asking for another throws
+// std::invalid_argument.
 class RotorTrimHold {
  public:
   RotorTrimHold(const Scenario& s, RotorModel& rotor, const TrimOptions& opt = {});
-  RotorHeld evaluate(const TrimPointSpec& p);
-  double time_s() const { return t_; }  // s, the rotor's clock after the evaluations so far
+  RotorHeld evaluate(const TrimPointSpec& p, long long eval_id);
+  double time_s() const { return t_; }  // s, the rotor's clock after the last evaluation
 
  private:
+  struct Saved {
+    std::string state;  // RotorModel::save_state
+    double t = 0;
+    std::int64_t k = 0;
+  };
+  Saved save() const;
+  static constexpr std::size_t kKept = 64;
   RotorModel& rotor_;
   TrimOptions opt_;
   RotorOutput out_;
   double dt_ = 0, revolution_s_ = 0, t_ = 0;
   std::int64_t k_ = 0;
+  std::map<long long, Saved> saved_;  // eval id -> end state; 0: as built
 };
 
 // The airframe service's part: loads and accelerations of the held state.
@@ -143,6 +163,7 @@ class InProcessTrimEvaluator final : public TrimEvaluator {
   std::shared_ptr<RotorModel> rotor_;
   RotorTrimHold rotor_hold_;
   AirframeTrimHold airframe_hold_;
+  long long next_id_ = 1;
 };
 
 // The options a scenario sets (trim.max_iterations), the defaults otherwise.
