@@ -42,6 +42,7 @@ pilot=""
 record_args=()
 checkpoint_args=()
 resume=""
+scenario_given=0
 while [ $# -gt 0 ]; do
   case "$1" in
     --domain) domain="$2"; shift 2 ;;
@@ -58,7 +59,7 @@ while [ $# -gt 0 ]; do
       if [ $# -ge 2 ] && [ -d "$2" ]; then secure_dir="$(cd "$2" && pwd)"; shift; fi
       shift ;;
     -h|--help) sed -n '2,32p' "$0"; exit 0 ;;
-    *) scenario="$1"; shift ;;
+    *) scenario="$1"; scenario_given=1; shift ;;
   esac
 done
 pilot_args=()
@@ -73,6 +74,10 @@ case "$pilot" in
     fi
     pilot_args=(--script "$(cd "$(dirname "$pilot")" && pwd)/$(basename "$pilot")" --duration-s 86400) ;;
 esac
+if [ -n "$resume" ] && [ "$scenario_given" = 1 ]; then
+  echo "deploy/run.sh: --resume $resume runs the checkpoint's own scenario: give no SCENARIO ($scenario)" >&2
+  exit 2
+fi
 if [ -n "$resume" ]; then
   folder="${resume%%:*}"
   step=""; [ "$folder" != "$resume" ] && step="${resume#*:}"

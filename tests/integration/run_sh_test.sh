@@ -70,6 +70,10 @@ for bad in "$work" "$first:123"; do
   fi
   grep -q "deploy/run.sh: --resume $bad" "$work/bad.log" || { echo "--resume $bad: no message"; cat "$work/bad.log"; exit 1; }
 done
+if HELIFLEX_NO_BUILD=1 "$src/deploy/run.sh" "$work/s.yaml" --resume "$first:300" --domain "$domain" >/dev/null 2>"$work/bad.log"; then
+  echo "--resume with a scenario: accepted"; exit 1
+fi
+grep -q "give no SCENARIO" "$work/bad.log" || { echo "--resume with a scenario: no message"; cat "$work/bad.log"; exit 1; }
 echo "deploy/run.sh --checkpoint-every-s, --resume RUN:STEP: ok"
 
 # A live run flown by --pilot SCRIPT: the stick plays it, the controls fly it, the run ends ok
