@@ -69,24 +69,44 @@ std::int64_t checkpoint_interval_steps(double every_s, const Scenario& s,
   return static_cast<std::int64_t>(n);
 }
 
-std::string controls_part(const ControlsModel& m) {
+namespace {
+// A role's part: its section marker, then its model's state (and the airframe's sample).
+template <class Model>
+std::string part(const char* group, const Model& m, const AirframeSample* sample = nullptr) {
   StateWriter w;
-  w.group("controls_model");
+  w.group(group);
   m.save_state(w);
+  if (sample) w("airframe_sample", *sample);
   return w.bytes();
+}
+// Reads a part from `r` into its model (and the airframe's sample); returns its bytes.
+template <class Model>
+std::string read_part(StateReader& r, const char* group, Model& m,
+                      AirframeSample* sample = nullptr) {
+  const std::size_t from = r.position();
+  r.group(group);
+  m.load_state(r);
+  if (sample) r("airframe_sample", *sample);
+  return r.since(from);
+}
+// A part alone (as a ModelState carries it): read_part, then nothing may follow.
+template <class Model>
+void load_part(const std::string& bytes, const std::string& what, const char* group, Model& m,
+               AirframeSample* sample = nullptr) {
+  StateReader r(bytes, what);
+  read_part(r, group, m, sample);
+  if (!r.at_end()) r.fail("(end)", "bytes after the last field (a part of another model?)");
+}
+}  // namespace
+
+std::string controls_part(const ControlsModel& m) {
+  return part("controls_model", m);
 }
 std::string rotor_part(const RotorModel& m) {
-  StateWriter w;
-  w.group("rotor_model");
-  m.save_state(w);
-  return w.bytes();
+  return part("rotor_model", m);
 }
 std::string airframe_part(const AirframeModel& m, const AirframeSample& sample) {
-  StateWriter w;
-  w.group("airframe_model");
-  m.save_state(w);
-  w("airframe_sample", sample);
-  return w.bytes();
+  return part("airframe_model", m, &sample);
 }
 
 std::size_t write_run_checkpoint(const std::string& path, const Scenario& input,
@@ -228,19 +248,9 @@ ResumedRun resume_run(const std::string& file) {
   if (h.step >= run.models.flight.n_steps)
     r.fail("step", fmt::format("{} is not before the run's end (step {})", h.step,
                                run.models.flight.n_steps));
-  std::size_t from = r.position();
-  r.group("controls_model");
-  run.models.controls->load_state(r);
-  run.parts.controls = r.since(from);
-  from = r.position();
-  r.group("rotor_model");
-  run.models.rotor->load_state(r);
-  run.parts.rotor = r.since(from);
-  from = r.position();
-  r.group("airframe_model");
-  run.models.airframe->load_state(r);
-  r("airframe_sample", run.airframe);
-  run.parts.airframe = r.since(from);
+  run.parts.controls = read_part(r, "controls_model", *run.models.controls);
+  run.parts.rotor = read_part(r, "rotor_model", *run.models.rotor);
+  run.parts.airframe = read_part(r, "airframe_model", *run.models.airframe, &run.airframe);
   if (run.airframe.step != h.step)
     r.fail("airframe_sample.step",
            fmt::format("{}, the checkpoint is of step {}", run.airframe.step, h.step));
@@ -248,31 +258,15 @@ ResumedRun resume_run(const std::string& file) {
   return run;
 }
 
-namespace {
-void expect_end(const StateReader& r) {
-  if (!r.at_end()) r.fail("(end)", "bytes after the last field (a part of another model?)");
-}
-}  // namespace
-
 void load_controls_part(const std::string& part, const std::string& what, ControlsModel& m) {
-  StateReader r(part, what);
-  r.group("controls_model");
-  m.load_state(r);
-  expect_end(r);
+  load_part(part, what, "controls_model", m);
 }
 void load_rotor_part(const std::string& part, const std::string& what, RotorModel& m) {
-  StateReader r(part, what);
-  r.group("rotor_model");
-  m.load_state(r);
-  expect_end(r);
+  load_part(part, what, "rotor_model", m);
 }
 void load_airframe_part(const std::string& part, const std::string& what, AirframeModel& m,
                         AirframeSample& sample) {
-  StateReader r(part, what);
-  r.group("airframe_model");
-  m.load_state(r);
-  r("airframe_sample", sample);
-  expect_end(r);
+  load_part(part, what, "airframe_model", m, &sample);
 }
 
 }  // namespace heliflex

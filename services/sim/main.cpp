@@ -69,12 +69,18 @@ int run_trim_sweep(const Scenario& base, const std::string& spec, const std::str
   return failures == 0 ? exit_code::kOk : exit_code::kInternal;
 }
 
-// Flies `models` from `start`, writing checkpoints every `every_steps` (0: none) into
-// OUT/checkpoints; lists them in report.extra.checkpoints.
-HarnessResult fly(const Scenario& input, const TrimSolution* trim, const FlightModels& models,
-                  const HarnessStart& start, std::int64_t every_steps, Recorder& rec,
-                  const std::string& out_dir, RunReport& r) {
-  CheckpointIndex index(out_dir, every_steps, models.flight.dt_s);
+// Flies `models` from `start` into the run folder (scenario.yaml, the recording, report.json),
+// writing checkpoints every `every_steps` (0: none) into OUT/checkpoints, listed in
+// report.extra.checkpoints.
+int fly(const Scenario& input, const TrimSolution* trim, const FlightModels& models,
+        const HarnessStart& start, std::int64_t every_steps, const RecordCli& recording,
+        const std::string& out_dir, RunReport& r) {
+  const Scenario& s = models.flight;
+  r.scenario = s.name;
+  std::filesystem::create_directories(out_dir);
+  std::ofstream(std::filesystem::path(out_dir) / "scenario.yaml") << s.yaml_text;
+  Recorder rec(out_dir, recording.rates(), recording.record_format());
+  CheckpointIndex index(out_dir, every_steps, s.dt_s);
   HarnessCheckpoints cp;
   cp.every_steps = every_steps;
   cp.write = [&](std::int64_t k, const AirframeSample& af) {
@@ -85,10 +91,18 @@ HarnessResult fly(const Scenario& input, const TrimSolution* trim, const FlightM
         k, path, bytes,
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
   };
-  const HarnessResult h = run_in_process(models.flight, &rec, *models.controls, *models.rotor,
-                                         *models.airframe, start, cp);
+  const HarnessResult h =
+      run_in_process(s, &rec, *models.controls, *models.rotor, *models.airframe, start, cp);
   if (every_steps > 0) r.extra["checkpoints"] = index.json();
-  return h;
+  r.steps = h.steps;
+  r.sim_time_s = static_cast<double>(h.steps) * s.dt_s;
+  r.wall_s = h.wall_s;
+  r.step_latency_us = h.step_wall_us;
+  write_report(r, out_dir);
+  spdlog::info("{}{} steps, {:.3f} s simulated in {:.3f} s (CTR {:.5f})",
+               start.step > 0 ? fmt::format("resumed at step {}: ", start.step) : "", h.steps,
+               r.sim_time_s, h.wall_s, h.wall_s / r.sim_time_s);
+  return exit_code::kOk;
 }
 
 }  // namespace
@@ -142,30 +156,18 @@ int main(int argc, char** argv) {
   r.scenario = scenario_file;
   r.run_id = "in-process";
   try {
-    const RecordRates rates = recording.rates();
-    const RecordFormat record_format = recording.record_format();
+    // The recording options are checked before any work (a trim); fly() uses them.
+    (void)recording.rates();
+    (void)recording.record_format();
     if (!resume_file.empty()) {
       // The checkpoint carries its scenario and trim: no file but it is read, no trim is run.
       ResumedRun run = resume_run(resume_file);
       const std::int64_t every = checkpoint_interval_steps(checkpoint_every_s, run.models.flight);
-      r.scenario = run.models.flight.name;
       r.extra["resumed_from"] = {{"checkpoint", resume_file},
                                  {"step", run.step},
                                  {"t_s", static_cast<double>(run.step) * run.models.flight.dt_s}};
-      std::filesystem::create_directories(out_dir);
-      std::ofstream(std::filesystem::path(out_dir) / "scenario.yaml")
-          << run.models.flight.yaml_text;
-      Recorder rec(out_dir, rates, record_format);
-      const HarnessResult h = fly(run.input, run.trim ? &*run.trim : nullptr, run.models,
-                                  {run.step, run.airframe}, every, rec, out_dir, r);
-      r.steps = h.steps;
-      r.sim_time_s = static_cast<double>(h.steps) * run.models.flight.dt_s;
-      r.wall_s = h.wall_s;
-      r.step_latency_us = h.step_wall_us;
-      write_report(r, out_dir);
-      spdlog::info("resumed at step {}: {} steps, {:.3f} s simulated in {:.3f} s", run.step,
-                   h.steps, r.sim_time_s, h.wall_s);
-      return exit_code::kOk;
+      return fly(run.input, run.trim ? &*run.trim : nullptr, run.models, {run.step, run.airframe},
+                 every, recording, out_dir, r);
     }
     Scenario s = load_scenario_file(scenario_file);
     if (!replay_dir.empty())
@@ -197,20 +199,7 @@ int main(int argc, char** argv) {
       trim = t;
     }
     const FlightModels models = flight_models(input, trim ? &*trim : nullptr);
-    s = models.flight;
-    r.scenario = s.name;
-    std::filesystem::create_directories(out_dir);
-    std::ofstream(std::filesystem::path(out_dir) / "scenario.yaml") << s.yaml_text;
-    Recorder rec(out_dir, rates, record_format);
-    const HarnessResult h = fly(input, trim ? &*trim : nullptr, models, {}, every, rec, out_dir, r);
-    r.steps = h.steps;
-    r.sim_time_s = static_cast<double>(h.steps) * s.dt_s;
-    r.wall_s = h.wall_s;
-    r.step_latency_us = h.step_wall_us;
-    write_report(r, out_dir);
-    spdlog::info("{} steps, {:.3f} s simulated in {:.3f} s (CTR {:.5f})", h.steps, r.sim_time_s,
-                 h.wall_s, h.wall_s / r.sim_time_s);
-    return exit_code::kOk;
+    return fly(input, trim ? &*trim : nullptr, models, {}, every, recording, out_dir, r);
   } catch (const ConfigError& e) {
     spdlog::error("{}", e.what());
     r.status = "error";

@@ -85,6 +85,7 @@ class Supervisor {
       state_r_.emplace(node_, topic::kModelState, QosClass::kTrim);
       ws_.attach_condition(state_r_->condition());
       writer_.emplace(out_dir_, s_, checkpoint_every_);
+      if (trim_) writer_->set_trim(*trim_);  // a resumed run's
     }
     report_.scenario = s_.name;
     report_.mode = "distributed";
@@ -336,7 +337,10 @@ class Supervisor {
     }
     const TrimSolution& t = run.trim;
     report_trim(s_, run, report_.extra);
-    if (t.converged) trim_ = t;
+    if (t.converged) {
+      trim_ = t;
+      if (writer_) writer_->set_trim(t);
+    }
     heliflex::TrimResult r;
     to_idl(t, run_id_, r);
     trim_result_w_.write(r);
@@ -436,8 +440,6 @@ class Supervisor {
         ++it;
         continue;
       }
-      if (!trim_set_ && trim_) writer_->set_trim(*trim_);
-      trim_set_ = true;
       writer_->submit(it->first, std::move(it->second));  // written on the writer's thread
       it = parts_.erase(it);
     }
@@ -713,7 +715,6 @@ class Supervisor {
   heliflex::ModelState state_msg_;
   std::map<std::int64_t, CheckpointParts> parts_;  // step -> the parts arrived so far
   std::optional<CheckpointWriterThread> writer_;
-  bool trim_set_ = false;
   std::optional<TrimSolution> trim_;  // converged: what the flight continues from
   unsigned long long rejected_states_ = 0;
   fdds::WaitSet ws_;

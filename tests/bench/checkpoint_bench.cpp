@@ -87,8 +87,8 @@ void bench(const char* label, const std::string& scenario_file, int repeats) {
     load_only_us.push_back(us_since(t0));
   }
   std::filesystem::remove_all(dir);
-  const Stats st = stats(step_us), sv = stats(save_us), wr = stats(write_us),
-              ld = stats(load_us), lo = stats(load_only_us);
+  const Stats st = stats(step_us), sv = stats(save_us), wr = stats(write_us), ld = stats(load_us),
+              lo = stats(load_only_us);
   std::printf("%-34s %9zu | %8.1f | %8.1f (%6.1f-%7.1f) | %8.1f (%6.1f-%7.1f) | %8.1f | %9.0f\n",
               label, bytes, st.median, sv.median, sv.min, sv.max, wr.median, wr.min, wr.max,
               lo.median, ld.median);
@@ -104,7 +104,8 @@ int main(int argc, char** argv) {
               "save state us", "write file us (fsync)", "load us", "resume us");
   bench("main job (default.yaml, untrimmed)", dir + "default.yaml", repeats);
   bench("two-mass (two-mass.yaml)", dir + "two-mass.yaml", repeats);
-  std::printf("resume us: read the file, build the models from the scenario (modal analysis, "
-              "tables), load\n");
+  std::printf(
+      "resume us: read the file, build the models from the scenario (modal analysis, "
+      "tables), load\n");
   return 0;
 }
