@@ -140,7 +140,8 @@ class Monitor {
         // within 2 s, docs/DESIGN.md §3).
         const bool ok = summary_->status() == "ok";
         const auto until = SteadyClock::now() + std::chrono::milliseconds(ok ? 2000 : 100);
-        const long long last = summary_->steps() - 1;
+        // The run's last step: a resumed run's steps count from RunConfig.first_step.
+        const long long last = config_.first_step() + summary_->steps() - 1;
         while (SteadyClock::now() < until) {
           drain_all();
           if (ok && last_airframe_ >= last + 1 && last_step_ >= last && last_loads_ >= last &&

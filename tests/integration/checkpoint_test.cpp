@@ -4,6 +4,7 @@
 // name with exit 2.
 #include <gtest/gtest.h>
 
+#include <csignal>
 #include <filesystem>
 #include <fstream>
 
@@ -155,6 +156,34 @@ TEST_F(SimCheckpoint, DistributedTwoMassCheckpointsEqualInProcessAndResume) {
 TEST_F(SimCheckpoint, DistributedMainJobCheckpointsEqualInProcessAndResume) {
   init(207);
   expect_distributed((scenarios() / "default.yaml").string(), "1.0", {500, 1000, 1500}, 1000);
+}
+
+// A resumed run's monitor waits for the run's last step (first_step + steps - 1), not for the
+// number of steps run: a monitor that falls behind (here stopped for 0.25 s while the resumed
+// run goes on; still taken for alive, which a monitor silent for 0.5 s is not) and gets the
+// RunSummary before the last samples still records every step. Seen
+// in CI (2026-12-17): the monitor took steps - 1 = 499 for the last step of a run resumed at
+// 500, finished at once and lost the tail of the recording.
+TEST_F(SimCheckpoint, DistributedResumedRunIsRecordedToItsLastStepBySlowMonitor) {
+  init(208);
+  const auto sc = write_scenario("s.yaml", two_mass_scenario(1.0));
+  ASSERT_EQ(sim({"--scenario", sc.string(), "--checkpoint-every-s", "0.5"}, "sim"), 0)
+      << log("sim");
+  const auto ckpt = dir_ / "sim" / "checkpoints" / "step-500.ckpt";
+  const auto again = dir_ / "dist-resumed";
+  FullRun r = start_all("", again, true, {{"supervisor", {"--resume", ckpt.string()}}});
+  const auto t0 = std::chrono::steady_clock::now();
+  while (log("supervisor").find("resuming at step 500") == std::string::npos &&
+         std::chrono::steady_clock::now() - t0 < std::chrono::seconds(30))
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  r.monitor->signal(SIGSTOP);
+  std::this_thread::sleep_for(std::chrono::milliseconds(250));
+  r.monitor->signal(SIGCONT);
+  expect_all_exit(r, 0, 90);
+  for (const char* topic : kRecordedTopics) {
+    EXPECT_EQ(rows_from(again / topic, 0), rows_from(dir_ / "sim" / topic, 500)) << topic;
+  }
+  EXPECT_EQ(log("monitor").find("recording incomplete"), std::string::npos) << log("monitor");
 }
 
 TEST_F(SimCheckpoint, BadOptionsAndCheckpointsAreRefusedByName) {
