@@ -34,6 +34,10 @@ void fill_scenario(Schema& s) {
   s.integer("run.require_monitors", 0, kMaxRequiredMonitors,
             "observers the distributed run waits for before its first step")
       .def(0);
+  s.integer("run.restart_on_fault", 0, kMaxRestarts,
+            "distributed runs: service deaths survived by restarting the service from the last "
+            "checkpoint (needs --checkpoint-every-s)")
+      .def(0);
 
   s.section("deadlines", "how long the supervisor waits for each peer");
   s.number("deadlines.discovery_s", 0.1, 600, "s", "every service found").def(20);

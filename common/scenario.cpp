@@ -68,6 +68,7 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& name) {
   s.n_steps = static_cast<long long>(steps);
   s.window_steps = static_cast<int>(run.integer("window_steps"));
   s.require_monitors = static_cast<int>(run.integer("require_monitors"));
+  s.restart_on_fault = static_cast<int>(run.integer("restart_on_fault"));
   const std::string pacing = run.choice("pacing");
   if (pacing == "real_time") {
     s.pacing.mode = PacingMode::kRealTime;

@@ -5,7 +5,7 @@
 #
 #   deploy/run.sh [SCENARIO] [--domain N] [--profile FILE.xml] [--pin] [--realtime] [--secure [DIR]]
 #                 [--pilot SCRIPT.csv | --pilot stick[:DEVICE]] [--record TOPIC=every:N ...]
-#                 [--format csv|hdf5] [--checkpoint-every-s S]
+#                 [--format csv|hdf5] [--checkpoint-every-s S [--restart-on-fault N]]
 #   deploy/run.sh --resume RUN_FOLDER[:STEP] [options as above]
 #
 # --secure: DDS Security on (authentication, access control, encryption; deploy/README.md "Security")
@@ -28,6 +28,10 @@
 # --resume RUN_FOLDER[:STEP]: a new run (new run id and folder) of that run's scenario from its
 # checkpoint of STEP (default: the last in RUN_FOLDER/checkpoints/index.json); its recordings from
 # that step on are byte-identical to the original run's.
+# --restart-on-fault N: a service that dies (killed, crashed) is started again, every service rolls
+# back to the last checkpoint and the run goes on, at most N times in the run (the supervisor's
+# --restart-on-fault; needs --checkpoint-every-s). The recordings are those of an undisturbed run;
+# report.json lists each restart.
 # Environment: HELIFLEX_DOMAIN_ID (default 0); HELIFLEX_NO_BUILD=1 skips the build step.
 # Ctrl-C stops every process cleanly.
 set -euo pipefail
@@ -42,6 +46,7 @@ pilot=""
 record_args=()
 checkpoint_args=()
 resume=""
+restart_n=0
 scenario_given=0
 while [ $# -gt 0 ]; do
   case "$1" in
@@ -58,10 +63,20 @@ while [ $# -gt 0 ]; do
       secure_dir="$root/deploy/security/generated"
       if [ $# -ge 2 ] && [ -d "$2" ]; then secure_dir="$(cd "$2" && pwd)"; shift; fi
       shift ;;
-    -h|--help) sed -n '2,32p' "$0"; exit 0 ;;
+    --restart-on-fault) restart_n="$2"; shift 2 ;;
+    -h|--help) sed -n '2,36p' "$0"; exit 0 ;;
     *) scenario="$1"; scenario_given=1; shift ;;
   esac
 done
+case "$restart_n" in
+  ''|*[!0-9]*) echo "deploy/run.sh: --restart-on-fault '$restart_n': give a whole number of restarts (0..100)" >&2; exit 2 ;;
+esac
+if [ "$restart_n" -gt 0 ] && [ ${#checkpoint_args[@]} -eq 0 ]; then
+  echo "deploy/run.sh: --restart-on-fault $restart_n: restarts need checkpoints to restart from: give --checkpoint-every-s S" >&2
+  exit 2
+fi
+restart_args=()
+[ "$restart_n" -gt 0 ] && restart_args=(--restart-on-fault "$restart_n")
 pilot_args=()
 case "$pilot" in
   "") ;;
@@ -154,6 +169,23 @@ cpu() {  # taskset prefix for --pin
 # (measured under CPU load: 5 of 25 start-ups at once failed, 0 of 30 spaced 0.5 s apart;
 # deploy/README.md "Security").
 space() { if [ -n "$secure_dir" ]; then sleep 0.75; fi; }
+# keep SERVICE CMD...: runs a service; with --restart-on-fault, starts it again (at most N times)
+# when it dies by a signal while the run goes on (no report.json yet). Its log is appended to.
+keep() {
+  local svc=$1 left=$restart_n child=0 rc=0
+  shift
+  trap '[ $child -gt 0 ] && kill -TERM $child 2>/dev/null; exit 143' TERM INT
+  while :; do
+    "$@" >>"$out/logs/$svc.log" 2>&1 &
+    child=$!
+    wait $child
+    rc=$?
+    if [ $rc -lt 128 ] || [ $left -le 0 ] || [ -f "$out/report.json" ]; then exit $rc; fi
+    left=$((left - 1))
+    echo "deploy/run.sh: heliflex-$svc died (exit $rc): starting it again" >&2
+    echo "--- deploy/run.sh: heliflex-$svc died (exit $rc), started again ---" >>"$out/logs/$svc.log"
+  done
+}
 # One start of every process; sets run_id, out, rc.
 start_run() {
   run_id="$(date -u +%Y%m%dT%H%M%S)-$$-$1"
@@ -162,7 +194,12 @@ start_run() {
   pids=()
   for svc in rotor airframe controls; do
     c=0; [ "$svc" = controls ] && c=1
-    $(cpu $c) "$bin/heliflex-$svc" "${common[@]}" "${rt_service[@]}" --wait-config-s 60 >"$out/logs/$svc.log" 2>&1 &
+    if [ "$restart_n" -gt 0 ]; then
+      : >"$out/logs/$svc.log"
+      keep "$svc" $(cpu $c) "$bin/heliflex-$svc" "${common[@]}" "${rt_service[@]}" --wait-config-s 60 &
+    else
+      $(cpu $c) "$bin/heliflex-$svc" "${common[@]}" "${rt_service[@]}" --wait-config-s 60 >"$out/logs/$svc.log" 2>&1 &
+    fi
     pids+=($!)
     space
   done
@@ -176,7 +213,7 @@ start_run() {
     pids+=($stick)
     space
   fi
-  $(cpu 1) "$bin/heliflex-supervisor" "${common[@]}" "${rt_supervisor[@]}" "${checkpoint_args[@]}" "${run_source[@]}" --out "$out" --run-id "$run_id" \
+  $(cpu 1) "$bin/heliflex-supervisor" "${common[@]}" "${rt_supervisor[@]}" "${checkpoint_args[@]}" "${restart_args[@]}" "${run_source[@]}" --out "$out" --run-id "$run_id" \
     --require-monitor 2>&1 | tee "$out/logs/supervisor.log" >&2 &
   sup=$!
   pids+=($sup)

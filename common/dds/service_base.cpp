@@ -203,6 +203,11 @@ void StatusPublisher::set_note(const std::string& note) {
   if (status_.state() != heliflex::SERVICE_ERROR) status_.message(note);
 }
 
+void StatusPublisher::set_restarts(long restarts) {
+  std::lock_guard<std::mutex> lk(mu_);
+  status_.restarts(restarts);
+}
+
 void StatusPublisher::set_lag(double lag_ms) {
   std::lock_guard<std::mutex> lk(mu_);
   status_.lag_ms(lag_ms);
@@ -230,8 +235,9 @@ bool PeerTracker::poll() {
     // A second process claiming this service is a duplicate from its second sample on: a lone
     // sample can be a leftover in a stale process's transient-local history (KeySafe, node.hpp),
     // and a stale process's next sample names its run, which makes it stale for good above.
+    const bool claims = !replaceable_ || (!run_id_.empty() && sample_.run_id() == run_id_);
     if (!p.instance.empty() && p.instance != sample_.instance() && p.duplicate_instance.empty() &&
-        ++second_claims_[sample_.instance()] >= 2) {
+        claims && ++second_claims_[sample_.instance()] >= 2) {
       p.duplicate_instance = sample_.instance();
       spdlog::warn("second '{}': instance {} (run '{}', state {}, step {}) beside {}",
                    sample_.service(), sample_.instance(), sample_.run_id(),
@@ -248,10 +254,19 @@ bool PeerTracker::poll() {
       p.repaired_inputs = sample_.repaired_inputs();
       p.step_compute_us = sample_.step_compute_us();
       p.lag_ms = sample_.lag_ms();
+      p.restarts = sample_.restarts();
       p.last_seen = SteadyClock::now();
     }
   }
   return any;
+}
+
+void PeerTracker::forget(const std::string& service) {
+  auto it = peers_.find(service);
+  if (it == peers_.end()) return;
+  stale_instances_.insert(it->second.instance);
+  // A replacement that claimed the service meanwhile becomes it with its next sample.
+  peers_.erase(it);
 }
 
 const PeerInfo* PeerTracker::find(const std::string& service) const {

@@ -17,6 +17,8 @@ enum class ControlSource { kSchedule, kLive, kReplay };
 
 // Most observers a run may wait for (run.require_monitors). Any number more may watch.
 constexpr int kMaxRequiredMonitors = 32;
+// Most service restarts a run may allow (run.restart_on_fault).
+constexpr int kMaxRestarts = 100;
 
 struct Pacing {
   PacingMode mode = PacingMode::kAsFastAsPossible;
@@ -48,6 +50,10 @@ struct Scenario {
   // Observers (heliflex-monitor instances) the distributed run waits for before it starts
   // (run.require_monitors; the supervisor's --require-monitor asks for at least one).
   int require_monitors = 0;
+  // Distributed runs: a service that dies is restarted (by whatever started it), every service
+  // rolls back to the last checkpoint, and the run goes on, this many times (run.restart_on_fault;
+  // the supervisor's --restart-on-fault overrides it). 0: a fault ends the run.
+  int restart_on_fault = 0;
   Pacing pacing;
   Deadlines deadlines;
   ControlSource controls_source = ControlSource::kSchedule;  // controls.source

@@ -297,12 +297,26 @@ class Monitor {
     return false;
   }
 
+  // A step recorded already (each writer delivers its steps in order): after a restart
+  // (run.restart_on_fault) every service computes again, bit for bit, the steps since the
+  // checkpoint it rolled back to; they are in the recording once.
+  bool first_time(long long step, long long last_recorded) {
+    if (step > last_recorded) return true;
+    if (repeated_++ == 0)
+      spdlog::info(
+          "step {} again (a restart rolled the run back): the steps recorded already "
+          "are not recorded twice",
+          step);
+    return false;
+  }
+
   void drain_all() {
     drain_status(true);
     ControlSample c;
     while (controls_r_.take(controls_msg_)) {
       from_idl(controls_msg_, c);
-      if (keep(controls_msg_.run_id().c_str(), c.step, all_finite(c))) {
+      if (keep(controls_msg_.run_id().c_str(), c.step, all_finite(c)) &&
+          first_time(c.step, last_step_)) {
         rec_->controls(c);
         last_step_ = std::max<long long>(last_step_, c.step);
       }
@@ -310,7 +324,8 @@ class Monitor {
     AirframeSample a;
     while (airframe_r_.take(airframe_msg_)) {
       from_idl(airframe_msg_, a);
-      if (keep(airframe_msg_.run_id().c_str(), a.step, all_finite(a))) {
+      if (keep(airframe_msg_.run_id().c_str(), a.step, all_finite(a)) &&
+          first_time(a.step, last_airframe_)) {
         rec_->airframe(a);
         last_airframe_ = std::max<long long>(last_airframe_, a.step);
       }
@@ -318,7 +333,8 @@ class Monitor {
     RotorLoadsSample l;
     while (loads_r_.take(loads_msg_)) {
       from_idl(loads_msg_, l);
-      if (keep(loads_msg_.run_id().c_str(), l.step, all_finite(l))) {
+      if (keep(loads_msg_.run_id().c_str(), l.step, all_finite(l)) &&
+          first_time(l.step, last_loads_)) {
         rec_->rotor_loads(l);
         last_loads_ = std::max<long long>(last_loads_, l.step);
       }
@@ -326,7 +342,8 @@ class Monitor {
     RotorStateSample rs;
     while (rotor_state_r_.take(rotor_state_msg_)) {
       from_idl(rotor_state_msg_, rs);
-      if (keep(rotor_state_msg_.run_id(), rs.step, true)) {
+      if (keep(rotor_state_msg_.run_id(), rs.step, true) &&
+          first_time(rs.step, last_rotor_state_)) {
         rec_->rotor_state(rs);
         last_rotor_state_ = std::max<long long>(last_rotor_state_, rs.step);
       }
@@ -334,7 +351,8 @@ class Monitor {
     while (blade_r_.take(blade_msg_)) {
       from_idl(blade_msg_, blades_);
       // A sample whose moment sequences do not match Nb x S converts to no blades: rejected.
-      if (keep(blade_msg_.run_id(), blade_msg_.step(), !blades_.empty())) {
+      if (keep(blade_msg_.run_id(), blade_msg_.step(), !blades_.empty()) &&
+          first_time(blade_msg_.step(), last_blade_)) {
         for (const auto& b : blades_) rec_->blade_loads(b);
         last_blade_ = std::max<long long>(last_blade_, blade_msg_.step());
       }
@@ -492,6 +510,7 @@ class Monitor {
   bool warned_unmatched_ = false;                // the not-matched warning is given once
   SteadyClock::time_point config_time_{};
   double liveliness_s_ = 1.0;
+  unsigned long long repeated_ = 0;         // samples of steps recorded already (first_time)
   long long n_steps_ = 0, last_step_ = -1;  // last_step_: controls
   long long last_airframe_ = -1, last_loads_ = -1, last_rotor_state_ = -1, last_blade_ = -1;
   unsigned long long rejected_ = 0;

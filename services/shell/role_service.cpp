@@ -231,7 +231,19 @@ class RoleLoop {
         throw ConfigError(
             "RunConfig of run " + run_id_, "first_step",
             fmt::format("{} is out of range: allowed 0..{}", first_step_, config_.n_steps() - 1));
-      if (first_step_ > 0) {
+      restart_on_ = config_.restart_on_fault() > 0;
+      join_step_ = first_step_;
+      if (config_.join_service() == name_) {  // this process replaces one that died
+        join_step_ = config_.restart_step();
+        if (join_step_ < first_step_ || join_step_ >= config_.n_steps())
+          throw ConfigError("RunConfig of run " + run_id_, "restart_step",
+                            fmt::format("{} is out of range: allowed {}..{}", join_step_,
+                                        first_step_, config_.n_steps() - 1));
+        restarts_ = config_.restarts();  // in the status once the part is loaded
+        spdlog::warn("joining run {} as restart {}: from the checkpoint of step {}", run_id_,
+                     restarts_, join_step_);
+      }
+      if (join_step_ > 0 || restart_on_) {
         resume_r_.emplace(node_, topic::kResumeState, QosClass::kTrim);
         ws_.attach_condition(resume_r_->condition());
       }
@@ -275,7 +287,7 @@ class RoleLoop {
     spdlog::info("ready for run {} ({} steps of {} s)", run_id_, n_steps_, config_.dt());
     if (scenario_.trim_type != "none")
       if (const auto rc = trim_loop()) return *rc;
-    if (first_step_ > 0)
+    if (join_step_ > 0)
       if (const auto rc = take_resume_state()) return *rc;
     return step_loop();
   }
@@ -294,6 +306,16 @@ class RoleLoop {
       wait_once();
       peers_.poll();
       if (config_r_.take(config_)) {
+        // A run that restarts dead services publishes its RunConfig again: once it is under
+        // way nobody joins ("-"), during a restart only the restarted service does.
+        const std::string join = config_.join_service().c_str();
+        if (!join.empty() && join != name_) {
+          if (!waiting_noted_)
+            spdlog::info("run {} is under way: waiting for a restart of {} to join",
+                         config_.run_id(), name_);
+          waiting_noted_ = true;
+          continue;
+        }
         run_id_ = config_.run_id();
         peers_.set_run(run_id_);
         config_time_ = SteadyClock::now();
@@ -503,8 +525,8 @@ class RoleLoop {
     bool progress = false;
     const double dt = config_.dt();
     if (role_ == Role::kAirframe && !initial_published_ && grant_until_ >= 0) {
-      // A resumed run starts from the checkpoint's sample (take_resume_state).
-      if (first_step_ == 0) current_airframe_ = airframe_->initial_state(config_.t0());
+      // A resumed or restarted run starts from the checkpoint's sample (load_part).
+      if (next_k_ == 0) current_airframe_ = airframe_->initial_state(config_.t0());
       airframe_out_->write(current_airframe_, run_id_);
       initial_published_ = true;
       progress = true;
@@ -753,33 +775,18 @@ class RoleLoop {
       wait_once();
       peers_.poll();
       while (resume_r_->take(m)) {
-        if (m.run_id() != run_id_ || m.step() != first_step_) {
+        if (m.run_id() != run_id_ || m.step() != join_step_) {
           count_rejected();
           continue;
         }
         if (m.service().to_string() != name_) continue;  // another service's part
-        const std::string part(m.state().begin(), m.state().end());
-        const std::string what = fmt::format("ResumeState of step {} for {}", first_step_, name_);
-        try {
-          switch (role_) {
-            case Role::kControls:
-              load_controls_part(part, what, *controls_);
-              break;
-            case Role::kRotor:
-              load_rotor_part(part, what, *rotor_);
-              break;
-            case Role::kAirframe:
-              load_airframe_part(part, what, *airframe_, current_airframe_);
-              break;
-          }
-        } catch (const ConfigError& e) {
-          spdlog::error("{}", e.what());
-          status_.set_state(heliflex::SERVICE_ERROR, e.what());
-          wait_for_command(heliflex::CMD_ABORT, 5.0);
-          return finish(exit_code::kConfig, "");
-        }
-        next_k_ = first_step_;
-        spdlog::info("resuming at step {} from the checkpoint the supervisor sent", first_step_);
+        if (const auto rc = load_part(m)) return *rc;
+        next_k_ = join_step_;
+        status_.set_step(join_step_ - 1,
+                         config_.t0() + static_cast<double>(join_step_ - 1) * config_.dt());
+        status_.set_restarts(restarts_);  // a restart's: the supervisor's cue
+        status_.set_state(heliflex::SERVICE_READY);
+        spdlog::info("resuming at step {} from the checkpoint the supervisor sent", join_step_);
         return std::nullopt;
       }
       if (const auto rc = take_grants()) return *rc;
@@ -788,13 +795,77 @@ class RoleLoop {
         const std::string why = fmt::format(
             "no ResumeState of step {} within {} s "
             "(deadlines.configure_s)",
-            first_step_, scenario_.deadlines.configure_s);
+            join_step_, scenario_.deadlines.configure_s);
         status_.set_state(heliflex::SERVICE_ERROR, why);
         return finish(exit_code::kPeerFault, why);
       }
     }
     status_.set_state(heliflex::SERVICE_ERROR, "stopped by signal");
     return finish(exit_code::kSignal, "stopped by signal");
+  }
+
+  // This service's part of a checkpoint (ResumeState `m`, for this service) into its model;
+  // nothing to go on, else the exit code (a part this model cannot read ends the run).
+  std::optional<int> load_part(const heliflex::ModelState& m) {
+    const std::string part(m.state().begin(), m.state().end());
+    const std::string what = fmt::format("ResumeState of step {} for {}", m.step(), name_);
+    try {
+      switch (role_) {
+        case Role::kControls:
+          load_controls_part(part, what, *controls_);
+          break;
+        case Role::kRotor:
+          load_rotor_part(part, what, *rotor_);
+          break;
+        case Role::kAirframe:
+          load_airframe_part(part, what, *airframe_, current_airframe_);
+          break;
+      }
+    } catch (const ConfigError& e) {
+      spdlog::error("{}", e.what());
+      status_.set_state(heliflex::SERVICE_ERROR, e.what());
+      wait_for_command(heliflex::CMD_ABORT, 5.0);
+      return finish(exit_code::kConfig, "");
+    }
+    return std::nullopt;
+  }
+
+  // run.restart_on_fault: another service died and was restarted; the supervisor sends every
+  // service its part of the last checkpoint (ResumeState of step k <= next_k_). The model goes
+  // back to it, the step inputs and outputs kept so far are dropped (the steps from k on are
+  // computed again, bit for bit as before), and the status says so (ServiceStatus.restarts and
+  // step k - 1: the supervisor's cue to grant from k).
+  std::optional<int> take_rollback() {
+    while (resume_r_->take(rollback_msg_)) {
+      const heliflex::ModelState& m = rollback_msg_;
+      if (m.service().to_string() != name_) continue;  // another service's part
+      if (m.run_id() != run_id_ || m.step() < first_step_ || m.step() > next_k_) {
+        count_rejected();
+        continue;
+      }
+      if (const auto rc = load_part(m)) return *rc;
+      const std::int64_t k = m.step();
+      drain_inputs();
+      auto reset = [](auto& port) {
+        port.ring.clear();
+        port.latest = port.requested_step = port.blocked_step = -1;
+      };
+      if (controls_in_) reset(*controls_in_);
+      if (airframe_in_) reset(*airframe_in_);
+      if (loads_in_) reset(*loads_in_);
+      if (controls_out_) controls_out_->history.clear();
+      if (airframe_out_) airframe_out_->history.clear();
+      if (loads_out_) loads_out_->history.clear();
+      spdlog::warn("rolled back from step {} to step {} (restart {})", next_k_, k, restarts_ + 1);
+      next_k_ = k;
+      initial_published_ = false;  // the airframe publishes its state of step k again
+      ++restarts_;
+      status_.set_step(k - 1, config_.t0() + static_cast<double>(k - 1) * config_.dt());
+      status_.set_restarts(restarts_);
+      status_.set_state(heliflex::SERVICE_RUNNING);
+      last_progress_ = SteadyClock::now();
+    }
+    return std::nullopt;
   }
 
   std::optional<int> trim_loop() {
@@ -950,8 +1021,10 @@ class RoleLoop {
   int step_loop() {
     bool running = false;
     // A service gives up by itself only well after the supervisor should have acted.
-    const double own_deadline_s =
-        scenario_.deadlines.step_s + scenario_.deadlines.liveliness_s + 2.0;
+    // With restarts, the supervisor may wait up to configure_s twice for a replacement and for
+    // every service to roll back.
+    const double own_deadline_s = scenario_.deadlines.step_s + scenario_.deadlines.liveliness_s +
+                                  2.0 + (restart_on_ ? 2 * scenario_.deadlines.configure_s : 0.0);
     {
       std::lock_guard<std::mutex> lk(step_mutex_);
       last_progress_ = SteadyClock::now();
@@ -964,6 +1037,8 @@ class RoleLoop {
       critical_guard_.set_trigger_value(false);  // what it announced is drained below
       if (listener_failure_) std::rethrow_exception(listener_failure_);
       peers_.poll();
+      if (restart_on_)
+        if (const auto rc = take_rollback()) return *rc;
       if (const auto rc = take_grants()) return *rc;
       if (!running && grant_until_ >= 0) {
         running = true;
@@ -1059,7 +1134,11 @@ class RoleLoop {
   std::optional<Writer<heliflex::ModelState, heliflex::ModelStatePubSubType>> state_w_;
   std::optional<Reader<heliflex::ModelState, heliflex::ModelStatePubSubType>> resume_r_;
   std::int64_t first_step_ = 0;  // RunConfig.first_step
-  heliflex::ModelState state_msg_;
+  std::int64_t join_step_ = 0;   // the step this process starts at: first_step, or a restart's
+  bool restart_on_ = false;      // RunConfig.restart_on_fault > 0
+  long restarts_ = 0;            // the run's restarts this process rolled back for or joined at
+  bool waiting_noted_ = false;
+  heliflex::ModelState state_msg_, rollback_msg_;
   std::optional<Reader<heliflex::TrimEvaluation, heliflex::TrimEvaluationPubSubType>> trim_eval_r_;
   fdds::WaitSet ws_;
   std::exception_ptr listener_failure_;

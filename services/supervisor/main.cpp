@@ -46,6 +46,7 @@ struct RunError {
   long long step;
   std::string reason;
   int code;
+  bool died = false;  // the service lost liveliness (its process is taken as dead)
 };
 
 class Supervisor {
@@ -78,9 +79,11 @@ class Supervisor {
     if (out_dir_.empty()) out_dir_ = "out/" + run_id_;
     if (resume_) {
       first_step_ = resume_->step;
-      resume_w_.emplace(node_, topic::kResumeState, QosClass::kTrim);
       if (resume_->trim) trim_ = resume_->trim;
     }
+    if (resume_ || s_.restart_on_fault > 0)
+      resume_w_.emplace(node_, topic::kResumeState, QosClass::kTrim);
+    peers_.set_replaceable(s_.restart_on_fault > 0);
     if (checkpoint_every_ > 0) {
       state_r_.emplace(node_, topic::kModelState, QosClass::kTrim);
       ws_.attach_condition(state_r_->condition());
@@ -89,6 +92,10 @@ class Supervisor {
     }
     report_.scenario = s_.name;
     report_.mode = "distributed";
+    if (s_.restart_on_fault > 0) {
+      report_.extra["restart_on_fault"] = s_.restart_on_fault;
+      report_.extra["restarts"] = nlohmann::json::array();
+    }
     report_atmosphere(s_, report_.extra);
     status_.set_run(run_id_);
   }
@@ -138,7 +145,7 @@ class Supervisor {
         if (silence > s_.deadlines.liveliness_s) {
           return RunError{name, completed_ + 1,
                           "lost liveliness: no heartbeat for " + std::to_string(silence) + " s",
-                          exit_code::kPeerFault};
+                          exit_code::kPeerFault, true};
         }
       }
     }
@@ -200,7 +207,7 @@ class Supervisor {
   }
 
   std::optional<RunError> configure() {
-    heliflex::RunConfig c;
+    heliflex::RunConfig& c = config_;
     c.run_id(run_id_);
     c.scenario_name(s_.name);
     c.scenario_yaml(s_.yaml_text);
@@ -211,6 +218,10 @@ class Supervisor {
     c.build_id(build_id());
     c.checkpoint_every_steps(checkpoint_every_);
     c.first_step(first_step_);
+    c.restart_on_fault(s_.restart_on_fault);
+    c.restarts(0);
+    c.join_service("");
+    c.restart_step(-1);
     config_w_.write(c);
     config_written_ = true;
     const auto start = SteadyClock::now();
@@ -396,7 +407,105 @@ class Supervisor {
       resume_w_->write(m);
     }
     completed_ = af_last_ = first_step_ - 1;
+    if (s_.restart_on_fault > 0) last_parts_ = {first_step_, resume_->parts};
     spdlog::info("resuming at step {} from {}", first_step_, resume_->checkpoint);
+    return std::nullopt;
+  }
+
+  // The RunConfig again (run.restart_on_fault): who may join now ("-": nobody, the run is under
+  // way; a service's name: its replacement) and the step the run rolls back to.
+  void publish_config(const std::string& join, std::int64_t restart_step) {
+    config_.restarts(restarts_);
+    config_.join_service(join);
+    config_.restart_step(restart_step);
+    config_w_.write(config_);
+  }
+
+  // A service died (run.restart_on_fault, docs/DESIGN.md §7 "Restart after a fault"): its
+  // replacement (started by deploy/run.sh, or by whatever started it) joins at the last
+  // checkpoint, every service rolls back to that checkpoint, and the run goes on from its step.
+  // Each wait is bounded by deadlines.configure_s; the fault is returned when there is nothing
+  // to restart from or the replacement does not come.
+  std::optional<RunError> restart(RunError fault) {
+    if (!last_parts_) {
+      fault.reason +=
+          " (no checkpoint yet to restart from: run.restart_on_fault restarts from "
+          "the last one)";
+      return fault;
+    }
+    const std::int64_t k = last_parts_->first;
+    const auto detected = SteadyClock::now();
+    ++restarts_;
+    spdlog::warn(
+        "{} at step {}: {}; restart {} of {}: waiting for a new {} to join at the "
+        "checkpoint of step {}",
+        fault.service, fault.step, fault.reason, restarts_, s_.restart_on_fault, fault.service, k);
+    peers_.forget(fault.service);
+    publish_config(fault.service, k);
+    auto wait_until = [&](const char* what, auto&& done) -> std::optional<RunError> {
+      const auto start = SteadyClock::now();
+      while (!done()) {
+        wait_once(20);
+        poll_peers();
+        take_model_states();
+        if (g_stop_requested)
+          return RunError{"supervisor", fault.step, "stopped by signal", exit_code::kSignal};
+        if (auto e = check_peers(true)) return e;
+        if (seconds_since(start) > s_.deadlines.configure_s)
+          return RunError{fault.service, fault.step,
+                          fault.reason + fmt::format("; restart {}: {} within {} s "
+                                                     "(deadlines.configure_s)",
+                                                     restarts_, what, s_.deadlines.configure_s),
+                          exit_code::kPeerFault};
+      }
+      return std::nullopt;
+    };
+    if (auto e = wait_until("no new process joined", [&] {
+          const PeerInfo* p = peers_.find(fault.service);
+          return p && p->run_id == run_id_ && p->state == heliflex::SERVICE_READY &&
+                 resume_w_->matched() >= 3;
+        }))
+      return e;
+    const std::pair<const char*, const std::string*> parts[] = {
+        {"controls", &last_parts_->second.controls},
+        {"rotor", &last_parts_->second.rotor},
+        {"airframe", &last_parts_->second.airframe}};
+    for (const auto& [who, bytes] : parts) {
+      heliflex::ModelState m;
+      m.run_id(run_id_);
+      m.service(who);
+      m.step(k);
+      m.state().assign(bytes->begin(), bytes->end());
+      resume_w_->write(m);
+    }
+    if (auto e = wait_until("not every service rolled back", [&] {
+          for (const auto& name : required_) {
+            const PeerInfo* p = peers_.find(name);
+            if (!p || p->restarts != restarts_) return false;
+          }
+          return true;
+        }))
+      return e;
+    // Airframe states of the steps before the fault are not progress any more.
+    while (airframe_r_.take(airframe_msg_)) {
+    }
+    completed_ = af_last_ = k - 1;
+    parts_.clear();  // parts of a later checkpoint that had not all arrived
+    publish_config("-", -1);
+    const double rejoin_s = seconds_since(detected);
+    // lost_s (from the last step completed before the fault until the run has completed it
+    // again) is filled in by step() once the run is back there.
+    report_.extra["restarts"].push_back({{"service", fault.service},
+                                         {"step", fault.step},
+                                         {"reason", fault.reason},
+                                         {"rolled_back_to", k},
+                                         {"steps_repeated", fault.step - k},
+                                         {"rejoin_s", rejoin_s},
+                                         {"lost_s", nullptr}});
+    spdlog::info(
+        "restart {}: every service is back at step {} ({:.3f} s after the fault was "
+        "detected); going on",
+        restarts_, k, rejoin_s);
     return std::nullopt;
   }
 
@@ -440,7 +549,11 @@ class Supervisor {
         ++it;
         continue;
       }
-      writer_->submit(it->first, std::move(it->second));  // written on the writer's thread
+      if (it->first > written_upto_) {  // after a rollback, the steps written already come again
+        written_upto_ = it->first;
+        if (s_.restart_on_fault > 0) last_parts_ = {it->first, it->second};
+        writer_->submit(it->first, std::move(it->second));  // written on the writer's thread
+      }
       it = parts_.erase(it);
     }
   }
@@ -506,6 +619,7 @@ class Supervisor {
     if (paced) report_.lateness_ms.reserve(static_cast<std::size_t>(n));
     status_.set_state(heliflex::SERVICE_RUNNING);
     start_ = SteadyClock::now();
+    if (s_.restart_on_fault > 0) publish_config("-", -1);  // under way: nobody joins now
     auto last_progress = start_;
     auto last_done_time = start_;
     std::int64_t granted = first - 1;
@@ -551,6 +665,11 @@ class Supervisor {
           }
         }
         completed_ = done;
+        if (catch_up_ && completed_ >= catch_up_->first - 1) {  // back where the fault was
+          report_.extra["restarts"].back()["lost_s"] =
+              std::chrono::duration<double>(now - catch_up_->second).count();
+          catch_up_.reset();
+        }
         status_.set_step(completed_, static_cast<double>(completed_) * s_.dt_s);
         if (paced) status_.set_lag(report_.lateness_ms.back());
         last_progress = now;
@@ -558,7 +677,18 @@ class Supervisor {
       if (g_stop_requested) {
         return RunError{"supervisor", completed_ + 1, "stopped by signal", exit_code::kSignal};
       }
-      if (auto e = check_peers(true)) return e;
+      if (auto e = check_peers(true)) {
+        if (!e->died || restarts_ >= s_.restart_on_fault) return e;
+        const auto before = last_progress;
+        if (auto e2 = restart(*e)) return e2;
+        catch_up_ = {e->step, before};
+        // Every service is back at the checkpoint's step: its steps are released now again.
+        const auto now = SteadyClock::now();
+        for (std::int64_t k = completed_ + 1; k <= granted; ++k)
+          release[static_cast<std::size_t>(k)] = now;
+        last_progress = last_done_time = now;
+        continue;
+      }
       if (granted > completed_ && seconds_since(last_progress) > s_.deadlines.step_s) {
         const std::string who = culprit(completed_ + 1);
         return RunError{who, completed_ + 1,
@@ -715,6 +845,14 @@ class Supervisor {
   heliflex::ModelState state_msg_;
   std::map<std::int64_t, CheckpointParts> parts_;  // step -> the parts arrived so far
   std::optional<CheckpointWriterThread> writer_;
+  std::int64_t written_upto_ = -1;  // the last checkpoint step handed to the writer
+  // run.restart_on_fault: the last complete checkpoint's step and parts (what a restart rolls
+  // back to), the restarts so far, and the RunConfig as published.
+  std::optional<std::pair<std::int64_t, CheckpointParts>> last_parts_;
+  int restarts_ = 0;
+  // After a restart: the step the fault was detected at and the last progress before it.
+  std::optional<std::pair<std::int64_t, SteadyClock::time_point>> catch_up_;
+  heliflex::RunConfig config_;
   std::optional<TrimSolution> trim_;  // converged: what the flight continues from
   unsigned long long rejected_states_ = 0;
   fdds::WaitSet ws_;
@@ -759,6 +897,11 @@ int main(int argc, char** argv) {
                  "every service saves its model state every S simulated seconds (a multiple of "
                  "run.dt_s); this supervisor writes OUT/checkpoints/step-<k>.ckpt, as heliflex-sim "
                  "does, and OUT/checkpoints/index.json");
+  int restart_on_fault = -1;
+  app.add_option("--restart-on-fault", restart_on_fault,
+                 "a service that dies is restarted (by deploy/run.sh, or by whatever started it), "
+                 "every service rolls back to the last checkpoint and the run goes on, at most N "
+                 "times; overrides run.restart_on_fault (needs --checkpoint-every-s)");
   bool allow_mixed_builds = false;
   app.add_flag("--allow-mixed-builds", allow_mixed_builds,
                "run services of another build than this supervisor's (their build ids are "
@@ -796,6 +939,20 @@ int main(int argc, char** argv) {
     // the files their hosts have; a replay's controls.csv is the controls host's.
     check_scenario(s, false, false);
     checkpoint_every = checkpoint_interval_steps(checkpoint_every_s, s);
+    if (app.count("--restart-on-fault") > 0) {
+      if (restart_on_fault < 0 || restart_on_fault > kMaxRestarts)
+        throw ConfigError(
+            "(command line)", "--restart-on-fault",
+            fmt::format("{} is out of range: allowed 0..{}", restart_on_fault, kMaxRestarts));
+      s.restart_on_fault = restart_on_fault;
+    }
+    if (s.restart_on_fault > 0 && checkpoint_every == 0)
+      throw ConfigError(
+          app.count("--restart-on-fault") > 0 ? "(command line)" : s.file,
+          app.count("--restart-on-fault") > 0 ? "--restart-on-fault" : "run.restart_on_fault",
+          fmt::format("{} restarts need checkpoints to restart from: give "
+                      "--checkpoint-every-s S",
+                      s.restart_on_fault));
   } catch (const ConfigError& e) {
     spdlog::error("{}", e.what());
     if (!out_dir.empty()) {

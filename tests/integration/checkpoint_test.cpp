@@ -230,5 +230,159 @@ TEST_F(SimCheckpoint, BadOptionsAndCheckpointsAreRefusedByName) {
   EXPECT_EQ(sim({"--resume", (dir_ / "none.ckpt").string()}, "none"), exit_code::kConfig);
 }
 
+// Restart after a fault (run.restart_on_fault, issue 16 item 3): the test stands in for whatever
+// starts the services (deploy/run.sh does the same, tested in deploy.run_sh).
+class Restart : public SimCheckpoint {
+ protected:
+  // A paced two-mass run (3 s, checkpoints every 0.5 s) that allows `restarts` restarts.
+  std::filesystem::path scenario(int restarts) {
+    std::string text = two_mass_scenario(3.0, "real_time");
+    const auto at = text.find("window_steps: 8");
+    text.insert(at, "restart_on_fault: " + std::to_string(restarts) + ", ");
+    return write_scenario("s.yaml", text);
+  }
+  // Waits until the monitor has recorded step `k` of the controls (the run is past it).
+  void wait_for_step(const std::filesystem::path& out, std::size_t k) {
+    wait_for_rows(out / "controls.csv", k + 2);
+  }
+  // kill -9 of the rotor, and a new rotor process in its place (log rotor-<n>.log).
+  void kill_and_replace_rotor(FullRun& r, int n) {
+    r.rotor->signal(SIGKILL);
+    ASSERT_TRUE(r.rotor->wait_for(10));
+    r.rotor = start("rotor", {"--wait-config-s", "20"}, "rotor-" + std::to_string(n));
+  }
+};
+
+// kill -9 of the rotor at about 1.3 s: a new rotor joins at the checkpoint of 1.0 s, the others
+// roll back to it, and the run goes on. Every recording is byte-identical to heliflex-sim's of
+// the same scenario, and report.json lists the restart.
+TEST_F(Restart, KilledRotorRejoinsAtTheLastCheckpointAndTheRecordingIsUndisturbed) {
+  init(209);
+  const auto sc = scenario(1);
+  ASSERT_EQ(sim({"--scenario", sc.string()}, "sim"), 0) << log("sim");
+  const auto out = dir_ / "dist";
+  FullRun r = start_all(sc, out, true, {{"supervisor", {"--checkpoint-every-s", "0.5"}}});
+  wait_for_step(out, 1300);
+  kill_and_replace_rotor(r, 2);
+  expect_all_exit(r, 0, 90);
+  for (const char* topic : {"controls.csv", "airframe_state.csv", "rotor_loads.csv",
+                            "rotor_state.csv", "blade_loads.csv"}) {
+    EXPECT_EQ(header(out / topic), header(dir_ / "sim" / topic)) << topic;
+    EXPECT_TRUE(rows_from(out / topic, 0) == rows_from(dir_ / "sim" / topic, 0))
+        << topic << " differs from the undisturbed run's";
+  }
+  const auto rep = report(out);
+  EXPECT_EQ(rep["status"], "ok");
+  EXPECT_EQ(rep["restart_on_fault"], 1);
+  ASSERT_EQ(rep["restarts"].size(), 1u) << rep.dump();
+  const auto& x = rep["restarts"][0];
+  EXPECT_EQ(x["service"], "rotor");
+  EXPECT_EQ(x["rolled_back_to"], 1000) << x.dump();
+  EXPECT_GT(x["step"].get<long long>(), 1000) << x.dump();
+  EXPECT_NE(x["reason"].get<std::string>().find("lost liveliness"), std::string::npos);
+  EXPECT_EQ(x["steps_repeated"], x["step"].get<long long>() - 1000);
+  // Lost: at least the liveliness deadline (1 s) before the death was known.
+  EXPECT_GT(x["lost_s"].get<double>(), 1.0) << x.dump();
+  EXPECT_LT(x["lost_s"].get<double>(), 10.0) << x.dump();
+  EXPECT_GT(x["rejoin_s"].get<double>(), 0.0);
+  EXPECT_EQ(rep["timing"]["steps"], 3000);
+  EXPECT_NE(log("rotor-2").find("joining run"), std::string::npos) << log("rotor-2");
+  EXPECT_NE(log("airframe").find("rolled back from step"), std::string::npos);
+  // The checkpoints written after the restart are the undisturbed run's too (and listed once).
+  ASSERT_EQ(sim({"--scenario", sc.string(), "--checkpoint-every-s", "0.5"}, "sim-ckpt"), 0);
+  const auto index = nlohmann::json::parse(read_file(out / "checkpoints" / "index.json"));
+  ASSERT_EQ(index["checkpoints"].size(), 5u) << index.dump();
+  for (long long k : {500, 1000, 1500, 2000, 2500}) {
+    const std::string name = "step-" + std::to_string(k) + ".ckpt";
+    EXPECT_TRUE(read_file(out / "checkpoints" / name) ==
+                read_file(dir_ / "sim-ckpt" / "checkpoints" / name))
+        << name;
+  }
+}
+
+// Any service may die: the airframe (whose part carries its state sample) and then the controls,
+// each restarted once (run.restart_on_fault: 2), and the recording is still the undisturbed one.
+TEST_F(Restart, KilledAirframeAndControlsRejoinToo) {
+  init(211);
+  const auto sc = scenario(2);
+  ASSERT_EQ(sim({"--scenario", sc.string()}, "sim"), 0) << log("sim");
+  const auto out = dir_ / "dist";
+  FullRun r = start_all(sc, out, true, {{"supervisor", {"--checkpoint-every-s", "0.5"}}});
+  wait_for_step(out, 800);
+  r.airframe->signal(SIGKILL);
+  ASSERT_TRUE(r.airframe->wait_for(10));
+  r.airframe = start("airframe", {"--wait-config-s", "20"}, "airframe-2");
+  wait_for_step(out, 1700);
+  r.controls->signal(SIGKILL);
+  ASSERT_TRUE(r.controls->wait_for(10));
+  r.controls = start("controls", {"--wait-config-s", "20"}, "controls-2");
+  expect_all_exit(r, 0, 90);
+  for (const char* topic : kRecordedTopics)
+    EXPECT_TRUE(rows_from(out / topic, 0) == rows_from(dir_ / "sim" / topic, 0))
+        << topic << " differs from the undisturbed run's";
+  const auto rep = report(out);
+  EXPECT_EQ(rep["status"], "ok");
+  ASSERT_EQ(rep["restarts"].size(), 2u) << rep.dump();
+  EXPECT_EQ(rep["restarts"][0]["service"], "airframe");
+  EXPECT_EQ(rep["restarts"][0]["rolled_back_to"], 500);
+  EXPECT_EQ(rep["restarts"][1]["service"], "controls");
+  EXPECT_EQ(rep["restarts"][1]["rolled_back_to"], 1500);
+}
+
+// With run.restart_on_fault: 1 a second death ends the run, naming the service; so does a death
+// before the first checkpoint. Restarts without checkpoints, or out of range, are refused
+// before the run (exit 2, naming the option or the key).
+TEST_F(Restart, RestartsRunOutAndNeedCheckpoints) {
+  init(210);
+  const auto sc = scenario(1);
+  {
+    const auto out = dir_ / "twice";
+    FullRun r = start_all(sc, out, true, {{"supervisor", {"--checkpoint-every-s", "0.5"}}});
+    wait_for_step(out, 700);
+    kill_and_replace_rotor(r, 2);
+    wait_for_step(out, 1200);
+    r.rotor->signal(SIGKILL);
+    ASSERT_TRUE(r.rotor->wait_for(10));
+    ASSERT_TRUE(r.supervisor->wait_for(30));
+    EXPECT_NE(*r.supervisor->exit_code(), 0);
+    const auto rep = report(out);
+    EXPECT_EQ(rep["status"], "error");
+    EXPECT_EQ(rep["error"]["service"], "rotor") << rep.dump();
+    EXPECT_NE(rep["error"]["reason"].get<std::string>().find("lost liveliness"), std::string::npos);
+    EXPECT_EQ(rep["restarts"].size(), 1u) << rep.dump();
+    for (auto* p : {r.airframe.get(), r.controls.get(), r.monitor.get()})
+      EXPECT_TRUE(p->wait_for(10));
+  }
+  {
+    const auto out = dir_ / "early";
+    FullRun r = start_all(sc, out, true, {{"supervisor", {"--checkpoint-every-s", "2.0"}}});
+    wait_for_step(out, 300);
+    r.rotor->signal(SIGKILL);
+    ASSERT_TRUE(r.supervisor->wait_for(30));
+    EXPECT_NE(*r.supervisor->exit_code(), 0);
+    EXPECT_NE(
+        report(out)["error"]["reason"].get<std::string>().find("no checkpoint yet to restart from"),
+        std::string::npos)
+        << report(out).dump();
+    for (auto* p : {r.airframe.get(), r.controls.get(), r.monitor.get()})
+      EXPECT_TRUE(p->wait_for(10));
+  }
+  auto sup = start_supervisor(sc, dir_ / "none", false);
+  ASSERT_TRUE(sup->wait_for(30));
+  EXPECT_EQ(*sup->exit_code(), exit_code::kConfig);
+  EXPECT_NE(log("supervisor")
+                .find("run.restart_on_fault: 1 restarts need checkpoints to restart "
+                      "from: give --checkpoint-every-s S"),
+            std::string::npos)
+      << log("supervisor");
+  sup = start_supervisor(sc, dir_ / "range", false,
+                         {"--checkpoint-every-s", "0.5", "--restart-on-fault", "101"});
+  ASSERT_TRUE(sup->wait_for(30));
+  EXPECT_EQ(*sup->exit_code(), exit_code::kConfig);
+  EXPECT_NE(log("supervisor").find("--restart-on-fault: 101 is out of range: allowed 0..100"),
+            std::string::npos)
+      << log("supervisor");
+}
+
 }  // namespace
 }  // namespace heliflex::test

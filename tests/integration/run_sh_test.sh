@@ -5,7 +5,8 @@
 # converted back to CSV). This run puts the services on shared memory (HELIFLEX_TRANSPORT=shm,
 # as run.sh's header says; the monitor stays on loopback UDP); the others use the default. It
 # writes checkpoints (--checkpoint-every-s), and --resume RUN:STEP runs it again from one, in
-# real time, into the same recordings from that step on.
+# real time, into the same recordings from that step on. --restart-on-fault: the main job with
+# its rotor killed mid-flight ends with heliflex-sim's recordings.
 # Usage: run_sh_test.sh SOURCE_DIR DOMAIN
 set -euo pipefail
 src="$1"
@@ -75,6 +76,44 @@ if HELIFLEX_NO_BUILD=1 "$src/deploy/run.sh" "$work/s.yaml" --resume "$first:300"
 fi
 grep -q "give no SCENARIO" "$work/bad.log" || { echo "--resume with a scenario: no message"; cat "$work/bad.log"; exit 1; }
 echo "deploy/run.sh --checkpoint-every-s, --resume RUN:STEP: ok"
+
+# --restart-on-fault: kill -9 of the rotor mid-flight in the main job (free-flight trim,
+# derivatives, 62 Peters-He states, Leishman-Beddoes, a doublet). run.sh starts the rotor again,
+# it joins at the last checkpoint, the others roll back to it; every recording is heliflex-sim's.
+HELIFLEX_NO_BUILD=1 timeout 150 "$src/deploy/run.sh" "$src/deploy/scenarios/default.yaml" \
+  --domain "$domain" --checkpoint-every-s 0.5 --restart-on-fault 1 >"$work/restart.out" 2>"$work/restart.log" &
+runsh=$!
+killed=0
+for _ in $(seq 1 1200); do
+  sleep 0.1
+  f="$(sed -n 's/.*output \(.*\)$/\1/p' "$work/restart.log" | head -1)"
+  if [ -n "$f" ] && [ -f "$f/controls.csv" ] && [ "$(wc -l <"$f/controls.csv")" -gt 600 ]; then
+    pkill -9 -f "heliflex-rotor --domain $domain" && killed=1
+    break
+  fi
+done
+wait $runsh || true
+restarted="$(tail -1 "$work/restart.out")"
+out="$out $restarted"
+[ "$killed" = 1 ] || { echo "--restart-on-fault: the rotor was not killed mid-run"; tail -20 "$work/restart.log"; exit 1; }
+grep -q '"status": "ok"' "$restarted/report.json" || { echo "restarted run failed:"; cat "$restarted/report.json"; tail -20 "$work/restart.log"; exit 1; }
+grep -q "heliflex-rotor died (exit 137): starting it again" "$work/restart.log" || { echo "run.sh did not restart the rotor"; exit 1; }
+python3 - "$restarted/report.json" <<'PY' || exit 1
+import json, sys
+r = json.load(open(sys.argv[1]))
+x = r["restarts"]
+assert len(x) == 1 and x[0]["service"] == "rotor" and x[0]["rolled_back_to"] % 250 == 0 \
+    and x[0]["step"] > x[0]["rolled_back_to"] and x[0]["lost_s"] > 0, x
+PY
+"$src/build/bin/heliflex-sim" --scenario "$src/deploy/scenarios/default.yaml" --out "$work/sim-main" >/dev/null 2>&1
+for f in controls.csv airframe_state.csv rotor_loads.csv rotor_state.csv blade_loads.csv; do
+  cmp -s "$restarted/$f" "$work/sim-main/$f" || { echo "$f: the restarted run differs from heliflex-sim"; exit 1; }
+done
+if HELIFLEX_NO_BUILD=1 "$src/deploy/run.sh" "$work/s.yaml" --restart-on-fault 1 --domain "$domain" >/dev/null 2>"$work/bad.log"; then
+  echo "--restart-on-fault without checkpoints: accepted"; exit 1
+fi
+grep -q "restarts need checkpoints" "$work/bad.log" || { echo "--restart-on-fault without checkpoints: no message"; cat "$work/bad.log"; exit 1; }
+echo "deploy/run.sh --restart-on-fault: ok"
 
 # A live run flown by --pilot SCRIPT: the stick plays it, the controls fly it, the run ends ok
 # and its controls replay byte-identically in heliflex-sim.

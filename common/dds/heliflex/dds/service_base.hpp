@@ -84,6 +84,8 @@ class StatusPublisher {
   // A step done in compute_us of model time (the heartbeat carries the run's mean so far).
   void set_step(long long step, double t, double compute_us);
   void set_lag(double lag_ms);  // supervisor, paced runs: lateness of the last step (ms)
+  // The restarts of the run this process has rolled back for or joined at (run.restart_on_fault).
+  void set_restarts(long restarts);
   // A note in ServiceStatus.message while the state is not an error (the heartbeat carries it).
   void set_note(const std::string& note);
   const std::string& instance() const { return instance_; }
@@ -121,6 +123,7 @@ struct PeerInfo {
   unsigned long long repaired_inputs = 0;
   double step_compute_us = 0;  // the peer's mean model time per step so far
   double lag_ms = 0;           // supervisor: lateness of the last step in paced runs
+  long restarts = 0;           // the run's restarts this process has rolled back for or joined at
   SteadyClock::time_point last_seen;
   std::string duplicate_instance;  // set when a second process claims the same service name
   // Its last heartbeat (every 100 ms) is at most max_silence_s old.
@@ -136,6 +139,13 @@ class PeerTracker {
   // Once set, status samples of processes serving another run (a stale process from an
   // earlier run, e.g. a host that comes back) are ignored: neither peers nor duplicates.
   void set_run(const std::string& run_id) { run_id_ = run_id; }
+  // Runs that restart dead services (run.restart_on_fault): a second process claiming a taken
+  // service is a duplicate only once it serves this run (a replacement starts before its
+  // predecessor is declared dead, and waits for the RunConfig that names it).
+  void set_replaceable(bool on) { replaceable_ = on; }
+  // The service's process is dead: its instance is stale for good, and the next process that
+  // claims the service is the service.
+  void forget(const std::string& service);
   unsigned long long stale_samples() const { return stale_; }
   // Drains the reader; returns true if anything arrived.
   bool poll();
@@ -162,6 +172,7 @@ class PeerTracker {
   std::set<std::string> stale_instances_;     // instances seen serving another run
   std::map<std::string, int> second_claims_;  // samples of an instance claiming a taken service
   unsigned long long stale_ = 0;
+  bool replaceable_ = false;
 };
 
 }  // namespace heliflex::dds
