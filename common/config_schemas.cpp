@@ -108,6 +108,10 @@ void fill_scenario(Schema& s) {
            "free flight (the six equilibria) or the wind tunnel's rotor (thrust and hub moments)")
       .def_text("none");
   s.integer("trim.max_iterations", 1, 200, "free_flight: Newton iterations").def(25);
+  s.text("trim.from",
+         "a saved trim (a trimmed run's trim.ckpt, for the same aircraft, flight, fidelity, trim "
+         "and run.dt_s): flown from without trimming again")
+      .when_absent("none: the trim is run");
   s.number("trim.advance_ratio", 0, 0.5, "", "wind_tunnel: advance ratio")
       .when_absent("required for wind_tunnel");
   s.number("trim.shaft_angle_deg", -20, 20, "deg", "wind_tunnel: shaft angle, aft positive")

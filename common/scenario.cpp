@@ -39,7 +39,7 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& name) {
       s.trim_type = t->choice("type");
       if (s.trim_type == "wind_tunnel") {
         t->only_keys({"type", "advance_ratio", "shaft_angle_deg", "thrust_coefficient",
-                      "hub_moment_x_nm", "hub_moment_y_nm"});
+                      "hub_moment_x_nm", "hub_moment_y_nm", "from"});
         auto& w = s.wind_tunnel;
         w.advance_ratio = t->number("advance_ratio");
         w.shaft_angle = t->number("shaft_angle_deg") * 3.14159265358979323846 / 180;
@@ -47,10 +47,21 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& name) {
         w.hub_moment_x = t->number("hub_moment_x_nm");
         w.hub_moment_y = t->number("hub_moment_y_nm");
       } else {
-        t->only_keys({"type", "max_iterations"});
+        t->only_keys({"type", "max_iterations", "from"});
         s.trim_max_iterations = static_cast<int>(t->integer("max_iterations"));
       }
+      if (t->has("from")) {
+        if (s.trim_type == "none")
+          throw ConfigError(name, "trim.from",
+                            "needs trim.type free_flight or wind_tunnel (the saved trim's type)");
+        s.trim_from = t->text("from");
+        if (s.trim_from.empty())
+          throw ConfigError(name, "trim.from", "empty: give a saved trim (RUN/trim.ckpt)");
+      }
     }
+    if (s.derivatives && !s.trim_from.empty())
+      throw ConfigError(name, "derivatives",
+                        "true needs the trim to be run (not with trim.from); allowed: false");
     if (s.derivatives && s.trim_type != "free_flight")
       throw ConfigError(name, "derivatives",
                         "true needs trim.type free_flight (derivatives are taken about a "

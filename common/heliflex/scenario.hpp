@@ -63,7 +63,10 @@ struct Scenario {
   double stale_input_s = 0.5;      // controls.stale_input_s (live controls)
   std::string trim_type = "none";  // bo105: "free_flight", "wind_tunnel" (in process) or "none"
   int trim_max_iterations = 25;    // free-flight trim: Newton iterations before giving up
-  bool derivatives = false;        // bo105 with trim: stability and control derivatives
+  // trim.from: a saved trim (RUN/trim.ckpt) to fly from instead of trimming, as written (the
+  // path is resolved by whoever reads it: heliflex-sim, the supervisor; saved_trim_run).
+  std::string trim_from;
+  bool derivatives = false;  // bo105 with trim: stability and control derivatives
   // trim: {type: wind_tunnel, ...}: the rotor alone on a fixed hub in a uniform stream.
   struct WindTunnel {
     double advance_ratio = 0;       // mu = V cos(alpha_s) / (Omega R)

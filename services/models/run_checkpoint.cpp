@@ -1,11 +1,13 @@
 #include "heliflex/run_checkpoint.hpp"
 
 #include <fmt/format.h>
+#include <yaml-cpp/yaml.h>
 
 #include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <set>
 
 #include "heliflex/build_id.hpp"
 #include "heliflex/checkpoint.hpp"
@@ -29,7 +31,110 @@ struct CheckpointTrim {
   }
 };
 
+// The first difference between two YAML nodes ("" if none), as "PATH is A there, B here":
+// maps key by key, sequences item by item, scalars as numbers when both are numbers.
+std::string first_difference(const YAML::Node& there, const YAML::Node& here,
+                             const std::string& path) {
+  auto show = [](const YAML::Node& n) -> std::string {
+    if (!n || n.IsNull()) return "absent";
+    if (n.IsScalar()) return n.Scalar();
+    YAML::Emitter e;
+    e << YAML::Flow << n;
+    return e.c_str();
+  };
+  const bool a = there && !there.IsNull(), b = here && !here.IsNull();
+  if (!a && !b) return "";
+  if (a != b || there.Type() != here.Type())
+    return fmt::format("{} is {} there, {} here", path, show(there), show(here));
+  if (there.IsScalar()) {
+    double x = 0, y = 0;
+    const bool numbers =
+        YAML::convert<double>::decode(there, x) && YAML::convert<double>::decode(here, y);
+    if (numbers ? x == y : there.Scalar() == here.Scalar()) return "";
+    return fmt::format("{} is {} there, {} here", path, show(there), show(here));
+  }
+  if (there.IsSequence()) {
+    if (there.size() != here.size())
+      return fmt::format("{} is {} there, {} here", path, show(there), show(here));
+    for (std::size_t i = 0; i < there.size(); ++i)
+      if (auto d = first_difference(there[i], here[i], fmt::format("{}[{}]", path, i)); !d.empty())
+        return d;
+    return "";
+  }
+  std::set<std::string> keys;
+  for (const auto& kv : there) keys.insert(kv.first.as<std::string>());
+  for (const auto& kv : here) keys.insert(kv.first.as<std::string>());
+  for (const auto& k : keys) {
+    if (path == "trim" && (k == "from" || k == "max_iterations")) continue;
+    if (auto d = first_difference(there[k], here[k], path + "." + k); !d.empty()) return d;
+  }
+  return "";
+}
+
 }  // namespace
+
+std::string trim_checkpoint_path(const std::string& run_dir) {
+  return (std::filesystem::path(run_dir) / "trim.ckpt").string();
+}
+
+std::string saved_trim_path(const Scenario& s) {
+  const std::filesystem::path given(s.trim_from);
+  if (given.is_absolute() || std::filesystem::exists(given)) return given.string();
+  const auto beside = std::filesystem::path(s.file).parent_path() / given;
+  if (!s.file.empty() && std::filesystem::exists(beside)) return beside.string();
+  throw ConfigError(s.file.empty() ? s.name : s.file, "trim.from",
+                    "'" + s.trim_from +
+                        "': no such file (as given, or in the scenario's folder); a trimmed "
+                        "run writes RUN/trim.ckpt");
+}
+
+ResumedRun saved_trim_run(const Scenario& s) {
+  const std::string path = saved_trim_path(s);
+  const std::string where = s.file.empty() ? s.name : s.file;
+  ResumedRun file = resume_run(path);
+  if (file.step != 0 || !file.trim)
+    throw ConfigError(where, "trim.from",
+                      fmt::format("{}: not a saved trim (a checkpoint of step {}{}); a trimmed "
+                                  "run writes RUN/trim.ckpt",
+                                  path, file.step, file.trim ? "" : " of an untrimmed run"));
+  const YAML::Node a = file.input.root, b = s.root;
+  for (const char* k : {"system", "aircraft", "flight", "fidelity", "trim"})
+    if (auto d = first_difference(a[k], b[k], k); !d.empty())
+      throw ConfigError(where, "trim.from",
+                        path + " was trimmed for another flight: " + d +
+                            " (the trim holds for its own aircraft, flight, fidelity, trim and "
+                            "run.dt_s)");
+  if (file.input.dt_s != s.dt_s)
+    throw ConfigError(where, "trim.from",
+                      fmt::format("{} was trimmed for another flight: run.dt_s is {} there, {} "
+                                  "here",
+                                  path, file.input.dt_s, s.dt_s));
+  ResumedRun run;
+  run.checkpoint = path;
+  run.step = 0;
+  run.input = s;
+  run.trim = file.trim;
+  run.models = flight_models(s, &*run.trim);
+  run.parts = file.parts;
+  const std::string what = path + " (trim.from)";
+  load_controls_part(run.parts.controls, what, *run.models.controls);
+  load_rotor_part(run.parts.rotor, what, *run.models.rotor);
+  load_airframe_part(run.parts.airframe, what, *run.models.airframe, run.airframe);
+  return run;
+}
+
+nlohmann::json saved_trim_json(const Scenario& s, const ResumedRun& run) {
+  const double d = 180.0 / 3.14159265358979323846;
+  const TrimSolution& t = *run.trim;
+  return {{"from", run.checkpoint},
+          {"type", s.trim_type},
+          {"controls_deg",
+           {{"theta0", t.controls[0] * d},
+            {"theta1s", t.controls[1] * d},
+            {"theta1c", t.controls[2] * d},
+            {"theta0tr", t.controls[3] * d}}},
+          {"attitude_deg", {{"pitch", t.pitch * d}, {"roll", t.roll * d}}}};
+}
 
 FlightModels flight_models(const Scenario& input, const TrimSolution* trim) {
   FlightModels m;

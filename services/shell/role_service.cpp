@@ -224,9 +224,13 @@ class RoleLoop {
         throw ConfigError("RunConfig of run " + run_id_, "checkpoint_every_steps",
                           fmt::format("{} is negative: allowed 0 (none) or more",
                                       config_.checkpoint_every_steps()));
-      if (config_.checkpoint_every_steps() > 0)
-        state_w_.emplace(node_, topic::kModelState, QosClass::kTrim);
       first_step_ = config_.first_step();
+      // After a trim this run makes, every service sends its part of RUN/trim.ckpt (its model
+      // before step 0) as it sends its checkpoint parts.
+      saves_trim_ = scenario_.trim_type != "none" && scenario_.trim_from.empty() &&
+                    first_step_ == 0 && config_.join_service() != name_;
+      if (config_.checkpoint_every_steps() > 0 || saves_trim_)
+        state_w_.emplace(node_, topic::kModelState, QosClass::kTrim);
       if (first_step_ < 0 || first_step_ >= config_.n_steps())
         throw ConfigError(
             "RunConfig of run " + run_id_, "first_step",
@@ -243,7 +247,11 @@ class RoleLoop {
         spdlog::warn("joining run {} as restart {}: from the checkpoint of step {}", run_id_,
                      restarts_, join_step_);
       }
-      if (join_step_ > 0 || restart_on_) {
+      // The models start from parts the supervisor sends: a resumed run's, a restart's, or
+      // a saved trim's (trim.from, at step 0).
+      takes_part_ =
+          join_step_ > 0 || config_.join_service() == name_ || !scenario_.trim_from.empty();
+      if (takes_part_ || restart_on_) {
         resume_r_.emplace(node_, topic::kResumeState, QosClass::kTrim);
         ws_.attach_condition(resume_r_->condition());
       }
@@ -272,11 +280,7 @@ class RoleLoop {
           break;
       }
     } catch (const ConfigError& e) {
-      spdlog::error("run config refused: {}", e.what());
-      status_.set_state(heliflex::SERVICE_ERROR, e.what());
-      // The supervisor reads our ERROR and aborts; wait for that (bounded) so it is delivered.
-      wait_for_command(heliflex::CMD_ABORT, 5.0);
-      return finish(exit_code::kConfig, "");
+      return refuse(std::string("run config refused: ") + e.what(), e.what());
     }
     n_steps_ = config_.n_steps();
     paced_ = scenario_.pacing.mode != PacingMode::kAsFastAsPossible;
@@ -287,7 +291,7 @@ class RoleLoop {
     spdlog::info("ready for run {} ({} steps of {} s)", run_id_, n_steps_, config_.dt());
     if (scenario_.trim_type != "none")
       if (const auto rc = trim_loop()) return *rc;
-    if (join_step_ > 0)
+    if (takes_part_)
       if (const auto rc = take_resume_state()) return *rc;
     return step_loop();
   }
@@ -298,6 +302,16 @@ class RoleLoop {
     if (rejected_ > 0)
       spdlog::warn("rejected {} samples (foreign run, bad step or non-finite)", rejected_);
     return code;
+  }
+
+  // Input this service cannot take (a run config, a checkpoint part): logged, in the status as
+  // ERROR; the supervisor reads it and aborts, which is waited for (bounded) so that it is
+  // delivered. Exit 2.
+  int refuse(const std::string& log_line, const std::string& status) {
+    spdlog::error("{}", log_line);
+    status_.set_state(heliflex::SERVICE_ERROR, status);
+    wait_for_command(heliflex::CMD_ABORT, 5.0);
+    return finish(exit_code::kConfig, "");
   }
 
   bool wait_for_config() {
@@ -500,7 +514,9 @@ class RoleLoop {
   // the checkpoint before step k, to the supervisor, which writes the file from the three parts.
   // Called once the step's inputs are there, before the model takes them.
   void publish_state_before(std::int64_t k) {
-    if (!state_w_ || k == 0 || k % config_.checkpoint_every_steps() != 0) return;
+    if (!state_w_) return;
+    const std::int64_t every = config_.checkpoint_every_steps();
+    if (k == 0 ? !saves_trim_ : every == 0 || k % every != 0) return;
     std::string part;
     switch (role_) {
       case Role::kControls:
@@ -525,8 +541,8 @@ class RoleLoop {
     bool progress = false;
     const double dt = config_.dt();
     if (role_ == Role::kAirframe && !initial_published_ && grant_until_ >= 0) {
-      // A resumed or restarted run starts from the checkpoint's sample (load_part).
-      if (next_k_ == 0) current_airframe_ = airframe_->initial_state(config_.t0());
+      // A resumed or restarted run, or one from a saved trim, starts from the part's sample.
+      if (!part_loaded_) current_airframe_ = airframe_->initial_state(config_.t0());
       airframe_out_->write(current_airframe_, run_id_);
       initial_published_ = true;
       progress = true;
@@ -822,11 +838,9 @@ class RoleLoop {
           break;
       }
     } catch (const ConfigError& e) {
-      spdlog::error("{}", e.what());
-      status_.set_state(heliflex::SERVICE_ERROR, e.what());
-      wait_for_command(heliflex::CMD_ABORT, 5.0);
-      return finish(exit_code::kConfig, "");
+      return refuse(e.what(), e.what());
     }
+    part_loaded_ = true;
     return std::nullopt;
   }
 
@@ -1138,6 +1152,9 @@ class RoleLoop {
   bool restart_on_ = false;      // RunConfig.restart_on_fault > 0
   long restarts_ = 0;            // the run's restarts this process rolled back for or joined at
   bool waiting_noted_ = false;
+  bool saves_trim_ = false;   // sends its part of RUN/trim.ckpt before step 0
+  bool takes_part_ = false;   // starts from a part the supervisor sends (ResumeState)
+  bool part_loaded_ = false;  // its model (and the airframe's sample) came from a part
   heliflex::ModelState state_msg_, rollback_msg_;
   std::optional<Reader<heliflex::TrimEvaluation, heliflex::TrimEvaluationPubSubType>> trim_eval_r_;
   fdds::WaitSet ws_;

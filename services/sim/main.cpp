@@ -180,6 +180,14 @@ int main(int argc, char** argv) {
     const Scenario input = s;
     const std::int64_t every = checkpoint_interval_steps(checkpoint_every_s, s);
     report_atmosphere(s, r.extra);
+    if (!s.trim_from.empty()) {
+      // A saved trim: its controls and attitude, and the models' states before step 0, are
+      // the file's; nothing is trimmed.
+      ResumedRun run = saved_trim_run(s);
+      r.extra["trim"] = saved_trim_json(s, run);
+      spdlog::info("flying from the saved trim {} (no trim is run)", run.checkpoint);
+      return fly(input, &*run.trim, run.models, {0, run.airframe}, every, recording, out_dir, r);
+    }
     std::optional<TrimSolution> trim;
     if (s.trim_type != "none") {
       // Free flight or the rotor alone in the wind tunnel (then the flight is the rotor on the
@@ -199,6 +207,13 @@ int main(int argc, char** argv) {
       trim = t;
     }
     const FlightModels models = flight_models(input, trim ? &*trim : nullptr);
+    if (trim) {
+      // The trimmed models before step 0, to fly from again (trim: {from: OUT/trim.ckpt}).
+      std::filesystem::create_directories(out_dir);
+      write_run_checkpoint(trim_checkpoint_path(out_dir), {&input, &*trim, &models}, 0,
+                           models.airframe->initial_state(0.0));
+      r.extra["trim"]["file"] = "trim.ckpt";
+    }
     return fly(input, trim ? &*trim : nullptr, models, {}, every, recording, out_dir, r);
   } catch (const ConfigError& e) {
     spdlog::error("{}", e.what());

@@ -84,11 +84,16 @@ class Supervisor {
     if (resume_ || s_.restart_on_fault > 0)
       resume_w_.emplace(node_, topic::kResumeState, QosClass::kTrim);
     peers_.set_replaceable(s_.restart_on_fault > 0);
-    if (checkpoint_every_ > 0) {
+    // A trim this run makes: the services send their models before step 0 (RUN/trim.ckpt).
+    saves_trim_ = s_.trim_type != "none" && s_.trim_from.empty() && !resume_;
+    from_saved_trim_ = resume_ && resume_->step == 0 && !s_.trim_from.empty();
+    if (checkpoint_every_ > 0 || saves_trim_) {
       state_r_.emplace(node_, topic::kModelState, QosClass::kTrim);
       ws_.attach_condition(state_r_->condition());
+    }
+    if (checkpoint_every_ > 0) {
       writer_.emplace(out_dir_, s_, checkpoint_every_);
-      if (trim_) writer_->set_trim(*trim_);  // a resumed run's
+      if (trim_) writer_->set_trim(*trim_);  // a resumed run's, or a saved trim's
     }
     report_.scenario = s_.name;
     report_.mode = "distributed";
@@ -372,9 +377,12 @@ class Supervisor {
   // TrimResult (no evaluations: every service turns to the flight from it, as after a trim),
   // and each service's part of the checkpoint as a ResumeState, once the three readers match.
   std::optional<RunError> resume() {
-    report_.extra["resumed_from"] = {{"checkpoint", resume_->checkpoint},
-                                     {"step", first_step_},
-                                     {"t_s", static_cast<double>(first_step_) * s_.dt_s}};
+    if (from_saved_trim_)
+      report_.extra["trim"] = saved_trim_json(s_, *resume_);
+    else
+      report_.extra["resumed_from"] = {{"checkpoint", resume_->checkpoint},
+                                       {"step", first_step_},
+                                       {"t_s", static_cast<double>(first_step_) * s_.dt_s}};
     if (s_.trim_type != "none") {
       heliflex::TrimResult r;
       to_idl(*trim_, run_id_, r);
@@ -394,22 +402,28 @@ class Supervisor {
                                     resume_w_->matched(), s_.deadlines.configure_s),
                         exit_code::kPeerFault};
     }
-    const std::pair<const char*, const std::string*> parts[] = {
-        {"controls", &resume_->parts.controls},
-        {"rotor", &resume_->parts.rotor},
-        {"airframe", &resume_->parts.airframe}};
-    for (const auto& [who, bytes] : parts) {
+    send_parts(first_step_, resume_->parts);
+    completed_ = af_last_ = first_step_ - 1;
+    if (s_.restart_on_fault > 0) last_parts_ = {first_step_, resume_->parts};
+    if (from_saved_trim_)
+      spdlog::info("flying from the saved trim {} (no trim is run)", resume_->checkpoint);
+    else
+      spdlog::info("resuming at step {} from {}", first_step_, resume_->checkpoint);
+    return std::nullopt;
+  }
+
+  // Each service's part of the checkpoint of step k, on heliflex/ResumeState.
+  void send_parts(std::int64_t k, const CheckpointParts& parts) {
+    const std::pair<const char*, const std::string*> each[] = {
+        {"controls", &parts.controls}, {"rotor", &parts.rotor}, {"airframe", &parts.airframe}};
+    for (const auto& [who, bytes] : each) {
       heliflex::ModelState m;
       m.run_id(run_id_);
       m.service(who);
-      m.step(first_step_);
+      m.step(k);
       m.state().assign(bytes->begin(), bytes->end());
       resume_w_->write(m);
     }
-    completed_ = af_last_ = first_step_ - 1;
-    if (s_.restart_on_fault > 0) last_parts_ = {first_step_, resume_->parts};
-    spdlog::info("resuming at step {} from {}", first_step_, resume_->checkpoint);
-    return std::nullopt;
   }
 
   // The RunConfig again (run.restart_on_fault): who may join now ("-": nobody, the run is under
@@ -466,18 +480,7 @@ class Supervisor {
                  resume_w_->matched() >= 3;
         }))
       return e;
-    const std::pair<const char*, const std::string*> parts[] = {
-        {"controls", &last_parts_->second.controls},
-        {"rotor", &last_parts_->second.rotor},
-        {"airframe", &last_parts_->second.airframe}};
-    for (const auto& [who, bytes] : parts) {
-      heliflex::ModelState m;
-      m.run_id(run_id_);
-      m.service(who);
-      m.step(k);
-      m.state().assign(bytes->begin(), bytes->end());
-      resume_w_->write(m);
-    }
+    send_parts(k, last_parts_->second);
     if (auto e = wait_until("not every service rolled back", [&] {
           for (const auto& name : required_) {
             const PeerInfo* p = peers_.find(name);
@@ -526,8 +529,9 @@ class Supervisor {
   void take_model_states() {
     if (!state_r_) return;
     while (state_r_->take(state_msg_)) {
-      if (state_msg_.run_id() != run_id_ || state_msg_.step() <= 0 ||
-          state_msg_.step() >= s_.n_steps || state_msg_.step() % checkpoint_every_ != 0) {
+      const std::int64_t k = state_msg_.step();
+      if (state_msg_.run_id() != run_id_ || k < 0 || k >= s_.n_steps ||
+          (k == 0 ? !saves_trim_ : checkpoint_every_ == 0 || k % checkpoint_every_ != 0)) {
         ++rejected_states_;
         continue;
       }
@@ -549,7 +553,14 @@ class Supervisor {
         ++it;
         continue;
       }
-      if (it->first > written_upto_) {  // after a rollback, the steps written already come again
+      if (it->first == 0) {  // RUN/trim.ckpt, as heliflex-sim writes it (once, before step 0)
+        if (trim_ && written_upto_ < 0) {
+          write_run_checkpoint(trim_checkpoint_path(out_dir_), s_, &*trim_, 0, it->second);
+          report_.extra["trim"]["file"] = "trim.ckpt";
+          if (s_.restart_on_fault > 0) last_parts_ = {0, it->second};
+          written_upto_ = 0;
+        }
+      } else if (it->first > written_upto_) {  // after a rollback, steps written come again
         written_upto_ = it->first;
         if (s_.restart_on_fault > 0) last_parts_ = {it->first, it->second};
         writer_->submit(it->first, std::move(it->second));  // written on the writer's thread
@@ -845,7 +856,9 @@ class Supervisor {
   heliflex::ModelState state_msg_;
   std::map<std::int64_t, CheckpointParts> parts_;  // step -> the parts arrived so far
   std::optional<CheckpointWriterThread> writer_;
-  std::int64_t written_upto_ = -1;  // the last checkpoint step handed to the writer
+  std::int64_t written_upto_ = -1;  // the last checkpoint step handed to the writer (0: trim)
+  bool saves_trim_ = false;         // this run trims: RUN/trim.ckpt from the services' parts
+  bool from_saved_trim_ = false;    // trim.from: flown from a saved trim (resume_ holds it)
   // run.restart_on_fault: the last complete checkpoint's step and parts (what a restart rolls
   // back to), the restarts so far, and the RunConfig as published.
   std::optional<std::pair<std::int64_t, CheckpointParts>> last_parts_;
@@ -938,6 +951,12 @@ int main(int argc, char** argv) {
     // controls, the SCAS gains) when this host has it. The services check it all again with
     // the files their hosts have; a replay's controls.csv is the controls host's.
     check_scenario(s, false, false);
+    // A saved trim (trim.from) is flown as a run resumed at step 0 of this scenario.
+    if (!resume && !s.trim_from.empty()) resume = saved_trim_run(s);
+    if (!resume_file.empty() && resume->step == 0)
+      throw ConfigError(resume_file, "step",
+                        "0: a saved trim, not a checkpoint to resume; fly from it with trim: "
+                        "{type: ..., from: FILE} in a scenario");
     checkpoint_every = checkpoint_interval_steps(checkpoint_every_s, s);
     if (app.count("--restart-on-fault") > 0) {
       if (restart_on_fault < 0 || restart_on_fault > kMaxRestarts)

@@ -7,6 +7,7 @@
 #include <csignal>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 
 #include "heliflex/errors.hpp"
 #include "process.hpp"
@@ -381,6 +382,132 @@ TEST_F(Restart, RestartsRunOutAndNeedCheckpoints) {
   EXPECT_EQ(*sup->exit_code(), exit_code::kConfig);
   EXPECT_NE(log("supervisor").find("--restart-on-fault: 101 is out of range: allowed 0..100"),
             std::string::npos)
+      << log("supervisor");
+}
+
+// A saved trim (issue 16 item 4): every trimmed run writes RUN/trim.ckpt (its models before step
+// 0); a scenario with trim: {from: FILE} flies from it without trimming again, and its flight is
+// byte-identical to the same scenario trimming for itself, in process and distributed.
+class SavedTrim : public SimCheckpoint {
+ protected:
+  // A Bo 105 at `speed_kt`, trimmed in free flight (or from `from`), flying `input` (for 0.3 s
+  // as fast as possible unless `run` says otherwise).
+  std::filesystem::path bo105(const std::string& name, int speed_kt, const std::string& input,
+                              const std::string& from = "", const std::string& extra = "",
+                              const std::string& run = "{dt_s: 0.002, duration_s: 0.3}") {
+    std::ostringstream s;
+    s << "system: bo105\naircraft: bo105.yaml\n"
+      << "flight: {speed_kt: " << speed_kt << ", altitude_m: 500}\n"
+      << "fidelity: {modes_per_dof: 3, elements: 12, inflow_states: 15, modal_damping: 0.05, "
+         "unsteady_aero: true}\n"
+      << "trim: {type: free_flight" << (from.empty() ? "" : ", from: " + from) << "}\n"
+      << extra << "run: " << run << "\n"
+      << "controls:\n  inputs:\n    - " << input << "\n";
+    return write_scenario(name, s.str());
+  }
+  static constexpr const char* kDoublet =
+      "{control: theta1c, shape: doublet, start_s: 0.05, width_s: 0.1, amplitude_deg: 1.0}";
+  static constexpr const char* kStep =
+      "{control: theta0, shape: step, start_s: 0.02, amplitude_deg: 0.5}";
+  void expect_same_flight(const std::filesystem::path& a, const std::filesystem::path& b) {
+    for (const char* topic : {"controls.csv", "airframe_state.csv", "rotor_loads.csv",
+                              "rotor_state.csv", "blade_loads.csv"})
+      EXPECT_TRUE(read_file(a / topic) == read_file(b / topic))
+          << topic << ": " << a << " and " << b << " differ";
+  }
+};
+
+TEST_F(SavedTrim, FlightFromASavedTrimEqualsTrimmingAgainInProcessAndDistributed) {
+  init(212);
+  // A: trims and flies a doublet; its trim.ckpt is the saved trim.
+  ASSERT_EQ(sim({"--scenario", bo105("a.yaml", 80, kDoublet).string()}, "a"), 0) << log("a");
+  const auto saved = dir_ / "a" / "trim.ckpt";
+  ASSERT_TRUE(std::filesystem::exists(saved));
+  EXPECT_EQ(report(dir_ / "a")["trim"]["file"], "trim.ckpt");
+  // B flies another input from A's trim; C trims for itself and flies B's input.
+  const auto b = bo105("b.yaml", 80, kStep, saved.string());
+  ASSERT_EQ(sim({"--scenario", b.string()}, "b"), 0) << log("b");
+  ASSERT_EQ(sim({"--scenario", bo105("c.yaml", 80, kStep).string()}, "c"), 0) << log("c");
+  expect_same_flight(dir_ / "b", dir_ / "c");
+  const auto rb = report(dir_ / "b");
+  EXPECT_EQ(rb["trim"]["from"], saved.string());
+  EXPECT_FALSE(rb["trim"].contains("iterations")) << rb["trim"].dump();
+  EXPECT_FALSE(std::filesystem::exists(dir_ / "b" / "trim.ckpt"));
+  EXPECT_NEAR(rb["trim"]["controls_deg"]["theta0"].get<double>(),
+              report(dir_ / "c")["trim"]["controls_deg"]["theta0"].get<double>(), 1e-12);
+  // A relative path is found beside the scenario.
+  ASSERT_EQ(sim({"--scenario", bo105("rel.yaml", 80, kStep, "a/trim.ckpt").string()}, "rel"), 0)
+      << log("rel");
+  expect_same_flight(dir_ / "rel", dir_ / "c");
+
+  // Distributed: the supervisor's trim.ckpt (from the services' parts) is heliflex-sim's bytes,
+  // and a flight from a saved trim over DDS is heliflex-sim's.
+  {
+    FullRun r = start_all(bo105("a.yaml", 80, kDoublet), dir_ / "dist-a");
+    expect_all_exit(r, 0, 120);
+    EXPECT_TRUE(read_file(dir_ / "dist-a" / "trim.ckpt") == read_file(saved))
+        << "the distributed trim.ckpt differs from heliflex-sim's";
+    EXPECT_EQ(report(dir_ / "dist-a")["trim"]["file"], "trim.ckpt");
+  }
+  {
+    FullRun r = start_all(b, dir_ / "dist-b");
+    expect_all_exit(r, 0, 120);
+    expect_same_flight(dir_ / "dist-b", dir_ / "c");
+    EXPECT_EQ(report(dir_ / "dist-b")["trim"]["from"], saved.string());
+  }
+}
+
+// A run that trims has its saved trim to restart from before its first checkpoint: the rotor
+// killed at about 0.2 s of a paced flight rejoins at step 0, and the flight is heliflex-sim's.
+TEST_F(SavedTrim, RestartBeforeTheFirstCheckpointGoesBackToTheSavedTrim) {
+  init(214);
+  const auto sc = bo105("a.yaml", 80, kDoublet, "", "",
+                        "{dt_s: 0.002, duration_s: 1.0, pacing: real_time, restart_on_fault: 1}");
+  ASSERT_EQ(sim({"--scenario", sc.string()}, "sim"), 0) << log("sim");
+  const auto out = dir_ / "dist";
+  FullRun r = start_all(sc, out, true, {{"supervisor", {"--checkpoint-every-s", "0.8"}}});
+  wait_for_rows(out / "controls.csv", 100);
+  r.rotor->signal(SIGKILL);
+  ASSERT_TRUE(r.rotor->wait_for(10));
+  r.rotor = start("rotor", {"--wait-config-s", "20"}, "rotor-2");
+  expect_all_exit(r, 0, 120);
+  expect_same_flight(out, dir_ / "sim");
+  const auto rep = report(out);
+  EXPECT_EQ(rep["status"], "ok");
+  ASSERT_EQ(rep["restarts"].size(), 1u) << rep.dump();
+  EXPECT_EQ(rep["restarts"][0]["rolled_back_to"], 0) << rep.dump();
+}
+
+// A saved trim of another flight, a checkpoint that is not a saved trim, a missing file and
+// derivatives with trim.from are refused before the flight (exit 2, naming trim.from and what
+// differs); so is resuming a saved trim with heliflex-supervisor --resume.
+TEST_F(SavedTrim, WrongSavedTrimsAreRefusedByName) {
+  init(213);
+  ASSERT_EQ(
+      sim({"--scenario", bo105("a.yaml", 80, kDoublet).string(), "--checkpoint-every-s", "0.1"},
+          "a"),
+      0)
+      << log("a");
+  const auto saved = (dir_ / "a" / "trim.ckpt").string();
+  auto refused = [&](const std::filesystem::path& sc, const std::string& out,
+                     const std::string& text) {
+    EXPECT_EQ(sim({"--scenario", sc.string()}, out), exit_code::kConfig) << out;
+    EXPECT_NE(log(out).find(text), std::string::npos) << log(out);
+    EXPECT_EQ(report(dir_ / out)["status"], "error") << out;
+  };
+  refused(bo105("fast.yaml", 100, kStep, saved), "fast",
+          "fast.yaml: trim.from: " + saved +
+              " was trimmed for another flight: flight.speed_kt is 80 there, 100 here");
+  refused(bo105("ckpt.yaml", 80, kStep, (dir_ / "a" / "checkpoints" / "step-50.ckpt").string()),
+          "ckpt", "not a saved trim (a checkpoint of step 50)");
+  refused(bo105("none.yaml", 80, kStep, "nowhere.ckpt"), "none",
+          "trim.from: 'nowhere.ckpt': no such file");
+  refused(bo105("deriv.yaml", 80, kStep, saved, "derivatives: true\n"), "deriv",
+          "derivatives: true needs the trim to be run (not with trim.from)");
+  auto sup = start_supervisor("", dir_ / "sup", false, {"--resume", saved});
+  ASSERT_TRUE(sup->wait_for(30));
+  EXPECT_EQ(*sup->exit_code(), exit_code::kConfig);
+  EXPECT_NE(log("supervisor").find("a saved trim, not a checkpoint to resume"), std::string::npos)
       << log("supervisor");
 }
 

@@ -126,4 +126,20 @@ void load_airframe_part(const std::string& part, const std::string& what, Airfra
 // the field for another format, another build, a changed scenario, another model, truncation.
 ResumedRun resume_run(const std::string& checkpoint);
 
+// RUN/trim.ckpt: a trimmed run's models before step 0 (a checkpoint of step 0), written by
+// heliflex-sim and by the supervisor after every converged trim; `trim: {from: FILE}` flies
+// from it without trimming again.
+std::string trim_checkpoint_path(const std::string& run_dir);
+// trim: {from: FILE} of scenario `s`: FILE as given, or relative to the scenario's folder.
+std::string saved_trim_path(const Scenario& s);
+// The flight of scenario `s` from its saved trim (trim.from): the file's trim, and `s`'s
+// models in the file's states before step 0 (step 0, the parts as in the file, input `s`).
+// ConfigError naming s's file and trim.from when the file is missing, not a saved trim (a
+// checkpoint of step 0 after a trim), or trimmed for another flight (naming the first of
+// system, aircraft, flight, fidelity, trim (but from and max_iterations) and run.dt_s that
+// differs); the file's own errors as resume_run.
+ResumedRun saved_trim_run(const Scenario& s);
+// report.json "trim" of such a flight: from (the file), type, controls_deg, attitude_deg.
+nlohmann::json saved_trim_json(const Scenario& s, const ResumedRun& run);
+
 }  // namespace heliflex
