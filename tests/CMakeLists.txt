@@ -12,6 +12,14 @@ target_compile_definitions(unit_tests PRIVATE HELIFLEX_SOURCE_DIR="${CMAKE_SOURC
 target_compile_options(unit_tests PRIVATE ${HELIFLEX_WARNINGS})
 gtest_discover_tests(unit_tests PROPERTIES LABELS unit TIMEOUT 60)
 
+# The topic table against make-certs.sh and idl/README.md (header only: no DDS linked).
+add_executable(topology_tests unit/topology_test.cpp)
+target_include_directories(topology_tests PRIVATE ${CMAKE_SOURCE_DIR}/common/dds)
+target_link_libraries(topology_tests PRIVATE GTest::gtest_main)
+target_compile_definitions(topology_tests PRIVATE HELIFLEX_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+target_compile_options(topology_tests PRIVATE ${HELIFLEX_WARNINGS})
+gtest_discover_tests(topology_tests PROPERTIES LABELS unit TIMEOUT 60)
+
 # Live and replayed controls, heliflex-stick's script and device mapping (SDL's virtual joystick).
 add_executable(pilot_tests unit/pilot_test.cpp)
 target_link_libraries(pilot_tests PRIVATE heliflex_stick GTest::gtest_main)

@@ -170,7 +170,8 @@ cat >governance.xml <<'XML'
 XML
 sign governance.xml governance.p7s
 
-# Who writes and reads what: the topic table of idl/README.md.
+# Who writes and reads what: common/dds/heliflex/dds/topology.hpp (kTopology), as in the topic
+# table of idl/README.md; tests/unit/topology_test.cpp fails when the three disagree.
 readable_all="RunConfig ServiceStatus StepGrant PilotInput ControlInputs AirframeState RotorLoads RotorState BladeLoads TrimPoint TrimEvaluation TrimResult RunSummary"
 identity supervisor
 # ModelState: the services' parts of a checkpoint (--checkpoint-every-s), for the supervisor only;

@@ -22,46 +22,13 @@
 #include <vector>
 
 #include "heliflex.h"
+#include "heliflex/dds/topology.hpp"
 #include "heliflex/shm_files.hpp"
 #include "heliflexPubSubTypes.h"
 
 namespace heliflex::dds {
 
 namespace fdds = eprosima::fastdds::dds;
-
-// Topic names (public contract).
-namespace topic {
-inline constexpr const char* kRunConfig = "heliflex/RunConfig";
-inline constexpr const char* kServiceStatus = "heliflex/ServiceStatus";
-inline constexpr const char* kStepGrant = "heliflex/StepGrant";
-inline constexpr const char* kControlInputs = "heliflex/ControlInputs";
-inline constexpr const char* kAirframeState = "heliflex/AirframeState";
-inline constexpr const char* kRotorLoads = "heliflex/RotorLoads";
-inline constexpr const char* kRotorState = "heliflex/RotorState";
-inline constexpr const char* kBladeLoads = "heliflex/BladeLoads";
-inline constexpr const char* kTrimPoint = "heliflex/TrimPoint";
-inline constexpr const char* kTrimEvaluation = "heliflex/TrimEvaluation";
-inline constexpr const char* kTrimResult = "heliflex/TrimResult";
-inline constexpr const char* kModelState = "heliflex/ModelState";
-inline constexpr const char* kResumeState = "heliflex/ResumeState";
-inline constexpr const char* kRunSummary = "heliflex/RunSummary";
-inline constexpr const char* kStepInputRequest = "heliflex/StepInputRequest";
-inline constexpr const char* kPilotInput = "heliflex/PilotInput";
-// Repair twins of the step inputs: same type, reliable, written only on request.
-inline constexpr const char* kRepairControlInputs = "heliflex/repair/ControlInputs";
-inline constexpr const char* kRepairAirframeState = "heliflex/repair/AirframeState";
-inline constexpr const char* kRepairRotorLoads = "heliflex/repair/RotorLoads";
-}  // namespace topic
-
-// QoS classes of the contract.
-enum class QosClass {
-  kState,   // RELIABLE, TRANSIENT_LOCAL, KEEP_LAST 1 per instance: config, status, results
-  kGrant,   // RELIABLE, VOLATILE, KEEP_LAST 4: step grants
-  kData,    // RELIABLE, VOLATILE, KEEP_LAST 1024: lockstep data (writers never block)
-  kTrim,    // RELIABLE, VOLATILE, KEEP_LAST 16: trim requests and evaluations
-  kRepair,  // RELIABLE, VOLATILE, KEEP_LAST 16: step-input re-requests and their answers
-  kPilot    // RELIABLE, VOLATILE, KEEP_LAST 1: the pilot's newest controls (not stepped)
-};
 
 struct DdsOptions {
   int domain_id = 0;         // 0..232

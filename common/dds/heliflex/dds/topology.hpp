@@ -1,0 +1,107 @@
+// The public topics (idl/README.md "Topics and QoS"): their names, QoS classes, and who writes
+// and reads each, in one table. deploy/security/make-certs.sh's permissions and the topic table
+// of idl/README.md are checked against it (tests/unit/topology_test.cpp fails when they
+// disagree).
+#pragma once
+
+namespace heliflex::dds {
+
+// Topic names (public contract).
+namespace topic {
+inline constexpr const char* kRunConfig = "heliflex/RunConfig";
+inline constexpr const char* kServiceStatus = "heliflex/ServiceStatus";
+inline constexpr const char* kStepGrant = "heliflex/StepGrant";
+inline constexpr const char* kControlInputs = "heliflex/ControlInputs";
+inline constexpr const char* kAirframeState = "heliflex/AirframeState";
+inline constexpr const char* kRotorLoads = "heliflex/RotorLoads";
+inline constexpr const char* kRotorState = "heliflex/RotorState";
+inline constexpr const char* kBladeLoads = "heliflex/BladeLoads";
+inline constexpr const char* kTrimPoint = "heliflex/TrimPoint";
+inline constexpr const char* kTrimEvaluation = "heliflex/TrimEvaluation";
+inline constexpr const char* kTrimResult = "heliflex/TrimResult";
+inline constexpr const char* kModelState = "heliflex/ModelState";
+inline constexpr const char* kResumeState = "heliflex/ResumeState";
+inline constexpr const char* kRunSummary = "heliflex/RunSummary";
+inline constexpr const char* kStepInputRequest = "heliflex/StepInputRequest";
+inline constexpr const char* kPilotInput = "heliflex/PilotInput";
+// Repair twins of the step inputs: same type, reliable, written only on request.
+inline constexpr const char* kRepairControlInputs = "heliflex/repair/ControlInputs";
+inline constexpr const char* kRepairAirframeState = "heliflex/repair/AirframeState";
+inline constexpr const char* kRepairRotorLoads = "heliflex/repair/RotorLoads";
+}  // namespace topic
+
+// QoS classes of the contract.
+enum class QosClass {
+  kState,   // RELIABLE, TRANSIENT_LOCAL, KEEP_LAST 1 per instance: config, status, results
+  kGrant,   // RELIABLE, VOLATILE, KEEP_LAST 4: step grants
+  kData,    // RELIABLE, VOLATILE, KEEP_LAST 1024: lockstep data (writers never block)
+  kTrim,    // RELIABLE, VOLATILE, KEEP_LAST 16: trim requests and evaluations
+  kRepair,  // RELIABLE, VOLATILE, KEEP_LAST 16: step-input re-requests and their answers
+  kPilot    // RELIABLE, VOLATILE, KEEP_LAST 1: the pilot's newest controls (not stepped)
+};
+
+// The parties of a run, as bits: the supervisor, the three services, a pilot (heliflex-stick,
+// a cockpit) and the monitors (observers).
+namespace party {
+inline constexpr unsigned kSupervisor = 1u << 0;
+inline constexpr unsigned kRotor = 1u << 1;
+inline constexpr unsigned kAirframe = 1u << 2;
+inline constexpr unsigned kControls = 1u << 3;
+inline constexpr unsigned kPilot = 1u << 4;
+inline constexpr unsigned kMonitor = 1u << 5;
+inline constexpr unsigned kServices = kRotor | kAirframe | kControls;
+// As make-certs.sh names their identities.
+inline constexpr struct {
+  unsigned bit;
+  const char* name;
+} kAll[] = {{kSupervisor, "supervisor"}, {kRotor, "rotor"}, {kAirframe, "airframe"},
+            {kControls, "controls"},     {kPilot, "pilot"}, {kMonitor, "monitor"}};
+}  // namespace party
+
+struct TopicRoute {
+  const char* topic;
+  const char* type;  // in idl/heliflex.idl
+  QosClass qos;
+  unsigned writers;  // party:: bits
+  unsigned readers;
+};
+
+// Who writes and reads what. A monitor reads every topic of the run but the checkpoint parts,
+// the step-input repairs and re-requests; it writes only its own status.
+inline constexpr TopicRoute kTopology[] = {
+    {topic::kRunConfig, "RunConfig", QosClass::kState, party::kSupervisor,
+     party::kServices | party::kMonitor},
+    {topic::kServiceStatus, "ServiceStatus", QosClass::kState,
+     party::kSupervisor | party::kServices | party::kMonitor,
+     party::kSupervisor | party::kServices | party::kPilot | party::kMonitor},
+    {topic::kStepGrant, "StepGrant", QosClass::kGrant, party::kSupervisor,
+     party::kServices | party::kMonitor},
+    {topic::kPilotInput, "PilotInput", QosClass::kPilot, party::kPilot,
+     party::kControls | party::kMonitor},
+    {topic::kControlInputs, "ControlInputs", QosClass::kData, party::kControls,
+     party::kRotor | party::kAirframe | party::kMonitor},
+    {topic::kAirframeState, "AirframeState", QosClass::kData, party::kAirframe,
+     party::kSupervisor | party::kRotor | party::kControls | party::kMonitor},
+    {topic::kRotorLoads, "RotorLoads", QosClass::kData, party::kRotor,
+     party::kAirframe | party::kMonitor},
+    {topic::kRotorState, "RotorState", QosClass::kData, party::kRotor, party::kMonitor},
+    {topic::kBladeLoads, "BladeLoads", QosClass::kData, party::kRotor, party::kMonitor},
+    {topic::kStepInputRequest, "StepInputRequest", QosClass::kRepair, party::kServices,
+     party::kServices},
+    {topic::kRepairControlInputs, "ControlInputs", QosClass::kRepair, party::kControls,
+     party::kRotor | party::kAirframe},
+    {topic::kRepairAirframeState, "AirframeState", QosClass::kRepair, party::kAirframe,
+     party::kRotor | party::kControls},
+    {topic::kRepairRotorLoads, "RotorLoads", QosClass::kRepair, party::kRotor, party::kAirframe},
+    {topic::kTrimPoint, "TrimPoint", QosClass::kTrim, party::kSupervisor,
+     party::kRotor | party::kAirframe | party::kMonitor},
+    {topic::kTrimEvaluation, "TrimEvaluation", QosClass::kTrim, party::kRotor | party::kAirframe,
+     party::kSupervisor | party::kAirframe | party::kMonitor},
+    {topic::kTrimResult, "TrimResult", QosClass::kState, party::kSupervisor,
+     party::kServices | party::kMonitor},
+    {topic::kRunSummary, "RunSummary", QosClass::kState, party::kSupervisor, party::kMonitor},
+    {topic::kModelState, "ModelState", QosClass::kTrim, party::kServices, party::kSupervisor},
+    {topic::kResumeState, "ModelState", QosClass::kTrim, party::kSupervisor, party::kServices},
+};
+
+}  // namespace heliflex::dds
