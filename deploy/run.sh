@@ -28,10 +28,11 @@
 # --resume RUN_FOLDER[:STEP]: a new run (new run id and folder) of that run's scenario from its
 # checkpoint of STEP (default: the last in RUN_FOLDER/checkpoints/index.json); its recordings from
 # that step on are byte-identical to the original run's.
-# --restart-on-fault N: a service that dies (killed, crashed) is started again, every service rolls
-# back to the last checkpoint and the run goes on, at most N times in the run (the supervisor's
-# --restart-on-fault; needs --checkpoint-every-s). The recordings are those of an undisturbed run;
-# report.json lists each restart.
+# --restart-on-fault N: a service that dies (killed, crashed; not one stopped cleanly by SIGINT or
+# SIGTERM, which ends the run) is started again, every service rolls back to the last checkpoint
+# and the run goes on, at most N times in the run (the supervisor's --restart-on-fault; needs
+# --checkpoint-every-s). The recordings are those of an undisturbed run; report.json lists each
+# restart.
 # Environment: HELIFLEX_DOMAIN_ID (default 0); HELIFLEX_NO_BUILD=1 skips the build step.
 # Ctrl-C stops every process cleanly.
 set -euo pipefail
@@ -64,7 +65,7 @@ while [ $# -gt 0 ]; do
       if [ $# -ge 2 ] && [ -d "$2" ]; then secure_dir="$(cd "$2" && pwd)"; shift; fi
       shift ;;
     --restart-on-fault) restart_n="$2"; shift 2 ;;
-    -h|--help) sed -n '2,36p' "$0"; exit 0 ;;
+    -h|--help) awk 'NR == 1 { next } /^#/ { print; next } { exit }' "$0"; exit 0 ;;
     *) scenario="$1"; scenario_given=1; shift ;;
   esac
 done
@@ -170,7 +171,9 @@ cpu() {  # taskset prefix for --pin
 # deploy/README.md "Security").
 space() { if [ -n "$secure_dir" ]; then sleep 0.75; fi; }
 # keep SERVICE CMD...: runs a service; with --restart-on-fault, starts it again (at most N times)
-# when it dies by a signal while the run goes on (no report.json yet). Its log is appended to.
+# when it dies by a signal it does not handle (killed, crashed: exit 128 + the signal, but not
+# 130, the services' own exit when SIGINT or SIGTERM stops them cleanly, as Ctrl-C does) while
+# the run goes on (no report.json yet). Its log is appended to.
 keep() {
   local svc=$1 left=$restart_n child=0 rc=0
   shift
@@ -180,7 +183,7 @@ keep() {
     child=$!
     wait $child
     rc=$?
-    if [ $rc -lt 128 ] || [ $left -le 0 ] || [ -f "$out/report.json" ]; then exit $rc; fi
+    if [ $rc -le 128 ] || [ $rc = 130 ] || [ $left -le 0 ] || [ -f "$out/report.json" ]; then exit $rc; fi
     left=$((left - 1))
     echo "deploy/run.sh: heliflex-$svc died (exit $rc): starting it again" >&2
     echo "--- deploy/run.sh: heliflex-$svc died (exit $rc), started again ---" >>"$out/logs/$svc.log"

@@ -113,6 +113,34 @@ if HELIFLEX_NO_BUILD=1 "$src/deploy/run.sh" "$work/s.yaml" --restart-on-fault 1 
   echo "--restart-on-fault without checkpoints: accepted"; exit 1
 fi
 grep -q "restarts need checkpoints" "$work/bad.log" || { echo "--restart-on-fault without checkpoints: no message"; cat "$work/bad.log"; exit 1; }
+# A service stopped cleanly (SIGTERM: exit 130) is not started again: the run ends, naming it.
+cat >"$work/long.yaml" <<'YAML'
+system: verification_two_mass
+run: {dt_s: 0.001, duration_s: 4, pacing: real_time, restart_on_fault: 1}
+verification: {mass1_kg: 1, mass2_kg: 2, stiffness_n_m: 400, x2_m: 0.05}
+controls: {inputs: [{control: aux0, shape: step, start_s: 0, amplitude: 10}]}
+YAML
+HELIFLEX_NO_BUILD=1 timeout 60 "$src/deploy/run.sh" "$work/long.yaml" --domain "$domain" \
+  --checkpoint-every-s 0.5 --restart-on-fault 1 >"$work/term.out" 2>"$work/term.log" &
+runsh=$!
+for _ in $(seq 1 200); do
+  sleep 0.1
+  f="$(sed -n 's/.*output \(.*\)$/\1/p' "$work/term.log" | head -1)"
+  if [ -n "$f" ] && [ -f "$f/controls.csv" ] && [ "$(wc -l <"$f/controls.csv")" -gt 1000 ]; then
+    pkill -TERM -f "heliflex-rotor --domain $domain"
+    break
+  fi
+done
+wait $runsh || true
+stopped="$(tail -1 "$work/term.out")"
+out="$out $stopped"
+grep -q '"status": "error"' "$stopped/report.json" || { echo "SIGTERM of the rotor: the run did not end"; cat "$stopped/report.json"; exit 1; }
+grep -q '"service": "rotor"' "$stopped/report.json" || { echo "SIGTERM of the rotor: not named"; cat "$stopped/report.json"; exit 1; }
+if grep -q "starting it again" "$work/term.log"; then echo "a rotor stopped by SIGTERM was started again"; exit 1; fi
+deploy_help="$("$src/deploy/run.sh" --help)"
+for opt in --restart-on-fault --checkpoint-every-s --resume --record --format --pilot --secure --realtime --pin; do
+  grep -q -- "$opt" <<<"$deploy_help" || { echo "deploy/run.sh --help does not name $opt"; exit 1; }
+done
 echo "deploy/run.sh --restart-on-fault: ok"
 
 # A live run flown by --pilot SCRIPT: the stick plays it, the controls fly it, the run ends ok
