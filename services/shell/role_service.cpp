@@ -227,8 +227,7 @@ class RoleLoop {
       first_step_ = config_.first_step();
       // After a trim this run makes, every service sends its part of RUN/trim.ckpt (its model
       // before step 0) as it sends its checkpoint parts.
-      saves_trim_ = scenario_.trim_type != "none" && scenario_.trim_from.empty() &&
-                    first_step_ == 0 && config_.join_service() != name_;
+      saves_trim_ = saves_trim(scenario_, first_step_) && config_.join_service() != name_;
       if (config_.checkpoint_every_steps() > 0 || saves_trim_)
         state_w_.emplace(node_, topic::kModelState, QosClass::kTrim);
       if (first_step_ < 0 || first_step_ >= config_.n_steps())
@@ -1051,8 +1050,6 @@ class RoleLoop {
       critical_guard_.set_trigger_value(false);  // what it announced is drained below
       if (listener_failure_) std::rethrow_exception(listener_failure_);
       peers_.poll();
-      if (restart_on_)
-        if (const auto rc = take_rollback()) return *rc;
       if (const auto rc = take_grants()) return *rc;
       if (!running && grant_until_ >= 0) {
         running = true;
@@ -1061,7 +1058,13 @@ class RoleLoop {
       }
       answer_requests();
       drain_inputs();
-      if (compute()) last_progress_ = SteadyClock::now();
+      if (compute()) {
+        last_progress_ = SteadyClock::now();
+      } else if (restart_on_) {
+        // A rollback comes only while this service waits (another service died), never on a
+        // turn that computed a step: no look at its reader on the step's path.
+        if (const auto rc = take_rollback()) return *rc;
+      }
       sleep = request_missing();
       loop_wakes_at_ = SteadyClock::now() + sleep;
       if (const auto rc = supervisor_lost(false)) return *rc;

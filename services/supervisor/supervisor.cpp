@@ -84,7 +84,7 @@ class Supervisor {
       resume_w_.emplace(node_, topic::kResumeState, QosClass::kTrim);
     peers_.set_replaceable(s_.restart_on_fault > 0);
     // A trim this run makes: the services send their models before step 0 (RUN/trim.ckpt).
-    saves_trim_ = s_.trim_type != "none" && s_.trim_from.empty() && !resume_;
+    saves_trim_ = saves_trim(s_, first_step_);
     from_saved_trim_ = resume_ && resume_->step == 0 && !s_.trim_from.empty();
     if (checkpoint_every_ > 0 || saves_trim_) {
       state_r_.emplace(node_, topic::kModelState, QosClass::kTrim);
@@ -387,20 +387,16 @@ class Supervisor {
       to_idl(*trim_, run_id_, r);
       trim_result_w_.write(r);
     }
-    const auto start = SteadyClock::now();
-    while (resume_w_->matched() < 3) {
-      wait_once(20);
-      poll_peers();
-      if (g_stop_requested)
-        return RunError{"supervisor", first_step_, "stopped by signal", exit_code::kSignal};
-      if (auto e = check_peers(false)) return e;
-      if (seconds_since(start) > s_.deadlines.configure_s)
-        return RunError{"supervisor", first_step_,
-                        fmt::format("ResumeState writer matched {} of 3 services within {} s "
-                                    "(deadlines.configure_s)",
-                                    resume_w_->matched(), s_.deadlines.configure_s),
-                        exit_code::kPeerFault};
-    }
+    if (auto e = wait_until(
+            first_step_, false, [&] { return resume_w_->matched() >= 3; },
+            [&] {
+              return RunError{"supervisor", first_step_,
+                              fmt::format("ResumeState writer matched {} of 3 services within {} "
+                                          "s (deadlines.configure_s)",
+                                          resume_w_->matched(), s_.deadlines.configure_s),
+                              exit_code::kPeerFault};
+            }))
+      return e;
     send_parts(first_step_, resume_->parts);
     completed_ = af_last_ = first_step_ - 1;
     if (s_.restart_on_fault > 0) last_parts_ = {first_step_, resume_->parts};
@@ -408,6 +404,25 @@ class Supervisor {
       spdlog::info("flying from the saved trim {} (no trim is run)", resume_->checkpoint);
     else
       spdlog::info("resuming at step {} from {}", first_step_, resume_->checkpoint);
+    return std::nullopt;
+  }
+
+  // Waits until done(), at most deadlines.configure_s, looking after the peers (checked as
+  // stepping if `running`) and taking model states meanwhile; a peer's fault, a signal (both at
+  // `step`), or timeout() past the deadline.
+  template <class Done, class Timeout>
+  std::optional<RunError> wait_until(std::int64_t step, bool running, Done&& done,
+                                     Timeout&& timeout) {
+    const auto start = SteadyClock::now();
+    while (!done()) {
+      wait_once(20);
+      poll_peers();
+      take_model_states();
+      if (g_stop_requested)
+        return RunError{"supervisor", step, "stopped by signal", exit_code::kSignal};
+      if (auto e = check_peers(running)) return e;
+      if (seconds_since(start) > s_.deadlines.configure_s) return timeout();
+    }
     return std::nullopt;
   }
 
@@ -455,32 +470,23 @@ class Supervisor {
         fault.service, fault.step, fault.reason, restarts_, s_.restart_on_fault, fault.service, k);
     peers_.forget(fault.service);
     publish_config(fault.service, k);
-    auto wait_until = [&](const char* what, auto&& done) -> std::optional<RunError> {
-      const auto start = SteadyClock::now();
-      while (!done()) {
-        wait_once(20);
-        poll_peers();
-        take_model_states();
-        if (g_stop_requested)
-          return RunError{"supervisor", fault.step, "stopped by signal", exit_code::kSignal};
-        if (auto e = check_peers(true)) return e;
-        if (seconds_since(start) > s_.deadlines.configure_s)
-          return RunError{fault.service, fault.step,
-                          fault.reason + fmt::format("; restart {}: {} within {} s "
-                                                     "(deadlines.configure_s)",
-                                                     restarts_, what, s_.deadlines.configure_s),
-                          exit_code::kPeerFault};
-      }
-      return std::nullopt;
+    auto restart_wait = [&](const char* what, auto&& done) {
+      return wait_until(fault.step, true, done, [&] {
+        return RunError{fault.service, fault.step,
+                        fault.reason + fmt::format("; restart {}: {} within {} s "
+                                                   "(deadlines.configure_s)",
+                                                   restarts_, what, s_.deadlines.configure_s),
+                        exit_code::kPeerFault};
+      });
     };
-    if (auto e = wait_until("no new process joined", [&] {
+    if (auto e = restart_wait("no new process joined", [&] {
           const PeerInfo* p = peers_.find(fault.service);
           return p && p->run_id == run_id_ && p->state == heliflex::SERVICE_READY &&
                  resume_w_->matched() >= 3;
         }))
       return e;
     send_parts(k, last_parts_->second);
-    if (auto e = wait_until("not every service rolled back", [&] {
+    if (auto e = restart_wait("not every service rolled back", [&] {
           for (const auto& name : required_) {
             const PeerInfo* p = peers_.find(name);
             if (!p || p->restarts != restarts_) return false;

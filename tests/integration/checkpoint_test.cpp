@@ -25,6 +25,12 @@ class SimCheckpoint : public RunFixture {
     EXPECT_TRUE(p.wait_for(120)) << out;
     return p.exit_code().value_or(-1);
   }
+  // kill -9 of a service, and a new process of it in its place (log <service>-2.log).
+  void kill_and_replace(std::unique_ptr<Process>& p, const std::string& service) {
+    p->signal(SIGKILL);
+    ASSERT_TRUE(p->wait_for(10));
+    p = start(service, {"--wait-config-s", "20"}, service + "-2");
+  }
   // The data rows of a recording (after its header) from step k on.
   static std::string rows_from(const std::filesystem::path& csv, long long k) {
     std::ifstream in(csv);
@@ -246,12 +252,6 @@ class Restart : public SimCheckpoint {
   void wait_for_step(const std::filesystem::path& out, std::size_t k) {
     wait_for_rows(out / "controls.csv", k + 2);
   }
-  // kill -9 of the rotor, and a new rotor process in its place (log rotor-<n>.log).
-  void kill_and_replace_rotor(FullRun& r, int n) {
-    r.rotor->signal(SIGKILL);
-    ASSERT_TRUE(r.rotor->wait_for(10));
-    r.rotor = start("rotor", {"--wait-config-s", "20"}, "rotor-" + std::to_string(n));
-  }
 };
 
 // kill -9 of the rotor at about 1.3 s: a new rotor joins at the checkpoint of 1.0 s, the others
@@ -264,7 +264,7 @@ TEST_F(Restart, KilledRotorRejoinsAtTheLastCheckpointAndTheRecordingIsUndisturbe
   const auto out = dir_ / "dist";
   FullRun r = start_all(sc, out, true, {{"supervisor", {"--checkpoint-every-s", "0.5"}}});
   wait_for_step(out, 1300);
-  kill_and_replace_rotor(r, 2);
+  kill_and_replace(r.rotor, "rotor");
   expect_all_exit(r, 0, 90);
   for (const char* topic : {"controls.csv", "airframe_state.csv", "rotor_loads.csv",
                             "rotor_state.csv", "blade_loads.csv"}) {
@@ -310,13 +310,9 @@ TEST_F(Restart, KilledAirframeAndControlsRejoinToo) {
   const auto out = dir_ / "dist";
   FullRun r = start_all(sc, out, true, {{"supervisor", {"--checkpoint-every-s", "0.5"}}});
   wait_for_step(out, 800);
-  r.airframe->signal(SIGKILL);
-  ASSERT_TRUE(r.airframe->wait_for(10));
-  r.airframe = start("airframe", {"--wait-config-s", "20"}, "airframe-2");
+  kill_and_replace(r.airframe, "airframe");
   wait_for_step(out, 1700);
-  r.controls->signal(SIGKILL);
-  ASSERT_TRUE(r.controls->wait_for(10));
-  r.controls = start("controls", {"--wait-config-s", "20"}, "controls-2");
+  kill_and_replace(r.controls, "controls");
   expect_all_exit(r, 0, 90);
   for (const char* topic : kRecordedTopics)
     EXPECT_TRUE(rows_from(out / topic, 0) == rows_from(dir_ / "sim" / topic, 0))
@@ -340,7 +336,7 @@ TEST_F(Restart, RestartsRunOutAndNeedCheckpoints) {
     const auto out = dir_ / "twice";
     FullRun r = start_all(sc, out, true, {{"supervisor", {"--checkpoint-every-s", "0.5"}}});
     wait_for_step(out, 700);
-    kill_and_replace_rotor(r, 2);
+    kill_and_replace(r.rotor, "rotor");
     wait_for_step(out, 1200);
     r.rotor->signal(SIGKILL);
     ASSERT_TRUE(r.rotor->wait_for(10));
@@ -467,9 +463,7 @@ TEST_F(SavedTrim, RestartBeforeTheFirstCheckpointGoesBackToTheSavedTrim) {
   const auto out = dir_ / "dist";
   FullRun r = start_all(sc, out, true, {{"supervisor", {"--checkpoint-every-s", "0.8"}}});
   wait_for_rows(out / "controls.csv", 100);
-  r.rotor->signal(SIGKILL);
-  ASSERT_TRUE(r.rotor->wait_for(10));
-  r.rotor = start("rotor", {"--wait-config-s", "20"}, "rotor-2");
+  kill_and_replace(r.rotor, "rotor");
   expect_all_exit(r, 0, 120);
   expect_same_flight(out, dir_ / "sim");
   const auto rep = report(out);

@@ -130,6 +130,11 @@ ResumedRun resume_run(const std::string& checkpoint);
 // heliflex-sim and by the supervisor after every converged trim; `trim: {from: FILE}` flies
 // from it without trimming again.
 std::string trim_checkpoint_path(const std::string& run_dir);
+// Whether a run of `s` from `first_step` writes one: it trims (not from a saved trim) from the
+// start.
+inline bool saves_trim(const Scenario& s, std::int64_t first_step) {
+  return s.trim_type != "none" && s.trim_from.empty() && first_step == 0;
+}
 // trim: {from: FILE} of scenario `s`: FILE as given, or relative to the scenario's folder.
 std::string saved_trim_path(const Scenario& s);
 // The flight of scenario `s` from its saved trim (trim.from): the file's trim, and `s`'s
