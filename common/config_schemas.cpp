@@ -93,8 +93,9 @@ void fill_scenario(Schema& s) {
       .when_absent("1.5 to 20 kt equivalent airspeed, linear to 0 at 40 kt");
   s.boolean("fidelity.unsteady_aero", false, "Leishman-Beddoes unsteady aerodynamics");
   s.number("fidelity.modal_damping", 0, 0.5, "", "structural damping ratio of every mode").def(0);
-  s.boolean("fidelity.hub_accelerations", false,
-            "the airframe's accelerations in the blade kinematics (services/rotor/README.md)");
+  s.boolean("fidelity.hub_accelerations", true,
+            "the airframe's accelerations in the blade kinematics, the rigid rotor's inertia in "
+            "the airframe's (services/rotor/README.md)");
   s.numbers("fidelity.blade_load_stations", 0, 1, "r/R",
             "stations of the recorded blade loads (each above the root offset)")
       .items(1, 20)

@@ -3,7 +3,7 @@
 // element, in place of the aerodynamics issue's models): Bo 105 blade, 4 blades, dt = 2 ms,
 // 1, 3 and 6 modes per DOF, 20 and 40 elements; then the same rotor at 80 kt with the C81
 // table aerodynamics and uniform inflow, quasi-steady vs Leishman-Beddoes, and the cost of one
-// Leishman-Beddoes section step. Prints tables.
+// Leishman-Beddoes section step; the cost of the two-way hub coupling. Prints tables.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -93,6 +93,47 @@ int main() {
                     unsteady ? "Leishman-Beddoes" : "quasi-steady", modes, elements,
                     1e6 * s / steps, s / (steps * c.dt));
       }
+  // The two-way hub coupling (RotorConfig::deferred_advance, fidelity.hub_accelerations): the
+  // forcing's gradient with respect to the hub accelerations assembled in every step and the
+  // corrected advance, against the plain step; interleaved, three rounds, the hub accelerating
+  // differently every step.
+  std::printf(
+      "\nHub coupling at 80 kt, quasi-steady, uniform inflow, 20 elements: plain step vs "
+      "deferred advance (three interleaved rounds)\n");
+  std::printf(
+      "| modes per DOF | round | plain us per step | deferred us per step | ratio |\n"
+      "|---|---|---|---|---|\n");
+  for (int modes : {3, 6})
+    for (int round = 1; round <= 3; ++round) {
+      double us[2];
+      for (int deferred = 0; deferred < 2; ++deferred) {
+        RotorConfig c;
+        c.modes = modes;
+        c.elements = 20;
+        c.modal_damping = 0.05;
+        c.deferred_advance = deferred == 1;
+        ElasticRotor rotor(b, c);
+        UniformInflow inflow(b.radius, c.omega, 1.225);
+        QuasiSteadyAerodynamics qs(table, 1.225, 340.3);
+        qs.set_inflow(&inflow);
+        RotorOutputs out;
+        RotorInputs in;
+        in.theta0 = 4.8 * 0.01745;
+        in.theta1s = -1.26 * 0.01745;
+        in.hub.velocity_o = Vec3(41.15, 0, -1.2);
+        const int steps = 2000;
+        const double s = time_steps(200, steps, [&](int i) {
+          const Vec3 a(0.1 * std::sin(0.01 * i), 0.0, 0.2 * std::cos(0.01 * i));
+          rotor.advance(a, 0.5 * a);
+          in.hub.acceleration_o = a;
+          in.hub.rates_dot_o = 0.5 * a;
+          rotor.step(i * c.dt, in, qs, out);
+          inflow.advance(in.hub.velocity_o, out.aero_force_o.z(), c.dt);
+        });
+        us[deferred] = 1e6 * s / steps;
+      }
+      std::printf("| %d | %d | %.1f | %.1f | %.3f |\n", modes, round, us[0], us[1], us[1] / us[0]);
+    }
   // Peters-He: cost of one inflow step (forcing from 4 x 20 elements, flow parameters,
   // backward-Euler solve) at 80 kt, and the paper's Fig. 10 as a table: rotor CTR with
   // Leishman-Beddoes and Peters-He for flow states x modes x elements.

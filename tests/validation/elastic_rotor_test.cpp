@@ -273,5 +273,91 @@ TEST(ElasticRotorVacuum, FreeVibrationConservesModalEnergy) {
   EXPECT_LT(worst, 5e-3);
 }
 
+// The fuselage's accelerations in the blades (RotorFidelity::hub_accelerations). An undeformed
+// rotor at rest relative to its hub (the first step from q = 0, q' = 0: no elastic
+// accelerations yet) in vacuum loads the hub as the rigid body it then is (Euler's equations
+// for a body turning at omega + Omega e_z with angular acceleration alpha + omega x Omega e_z,
+// axisymmetric for four blades): every D'Alembert term of Eqs. 18-35 and 49-55 together. The
+// hub accelerates, turns and rolls at once; the tolerance is 1e-9 of the blades' centrifugal
+// forces (about 1e5 N), which cancel in the sum.
+TEST(ElasticRotorVacuum, UndeformedRotorLoadsTheHubAsARigidBody) {
+  BladeDefinition b = bo105();
+  for (auto& s : b.stations) s.cg_offset = 0;  // the rigid body of loads.hpp has none
+  RotorConfig c;
+  c.modes = 3;
+  c.elements = 20;
+  c.precone = 0.0436;
+  ElasticRotor rotor(b, c);
+  RotorInputs in;
+  in.hub.acceleration_o = Vec3(0.7, -0.4, 1.3);
+  in.hub.rates_o = Vec3(0.15, -0.1, 0.05);
+  in.hub.rates_dot_o = Vec3(0.2, -0.3, 0.1);
+  NoAerodynamics none;
+  RotorOutputs out;
+  rotor.step(0.0, in, none, out);
+  std::vector<double> mass;
+  for (const auto& p : rotor.element_properties()) mass.push_back(p.mass);
+  const RigidRotorInertia body = rigid_rotor_inertia(rotor.element_radii(), rotor.element_widths(),
+                                                     mass, b.root_m(), c.precone, c.blades);
+  const Vec3 spin(0, 0, c.omega);
+  const HubLoads rigid = rigid_rotor_reaction(body, in.hub.acceleration_o, in.hub.rates_o + spin,
+                                              in.hub.rates_dot_o + in.hub.rates_o.cross(spin));
+  std::printf("rigid reaction: force %.2f N, moment %.2f N m; differences %.2e N, %.2e N m\n",
+              rigid.force_o.norm(), rigid.moment_o.norm(), (out.force_o - rigid.force_o).norm(),
+              (out.moment_o - rigid.moment_o).norm());
+  EXPECT_GT(rigid.moment_o.norm(), 1e3);  // a real signal: the gyroscopic moment ~ 3 kN m
+  EXPECT_LT((out.force_o - rigid.force_o).norm(), 1e-4);
+  EXPECT_LT((out.moment_o - rigid.moment_o).norm(), 1e-4);
+}
+
+// deferred_advance: stepping with a predicted hub acceleration and advancing with the actual
+// one moves the blades exactly as a step given the actual acceleration at once (the forcing is
+// linear in the hub's accelerations; its gradient is assembled with it). 400 steps of
+// accelerations that change every step, predicted one step late; modal states equal to 1e-10
+// of their size. Quasi-steady aerodynamics are not needed for this: they do not see
+// accelerations.
+TEST(ElasticRotorVacuum, DeferredAdvanceEqualsTheStepWithTheActualAccelerations) {
+  const BladeDefinition b = bo105();
+  RotorConfig c;
+  c.modes = 4;
+  c.elements = 20;
+  c.precone = 0.0436;
+  c.modal_damping = 0.05;
+  ElasticRotor direct(b, c);
+  c.deferred_advance = true;
+  ElasticRotor deferred(b, c);
+  NoAerodynamics none;
+  RotorOutputs out;
+  auto motion = [](int k) {
+    HubMotion h;
+    const double t = k * 0.002;
+    h.acceleration_o = Vec3(0.5 * std::sin(7 * t), -0.3 * std::cos(11 * t), 2 * std::sin(31 * t));
+    h.rates_o = Vec3(0.1 * std::sin(3 * t), 0.05, -0.02 * t);
+    h.rates_dot_o = Vec3(0.3 * std::cos(3 * t), 0.4 * std::sin(17 * t), -0.02);
+    return h;
+  };
+  RotorInputs in;
+  in.theta0 = 0.1;
+  in.theta1s = -0.03;
+  for (int k = 0; k < 400; ++k) {
+    in.hub = motion(k);
+    direct.step(k * c.dt, in, none, out);
+    if (k > 0) deferred.advance(motion(k - 1).acceleration_o, motion(k - 1).rates_dot_o);
+    in.hub.acceleration_o = motion(k - 1).acceleration_o;  // the prediction: one step old
+    in.hub.rates_dot_o = motion(k - 1).rates_dot_o;
+    deferred.step(k * c.dt, in, none, out);
+    ASSERT_TRUE(deferred.advance_pending());
+  }
+  const HubMotion last = motion(399);
+  deferred.advance(last.acceleration_o, last.rates_dot_o);
+  for (int blade = 0; blade < c.blades; ++blade) {
+    const Eigen::VectorXd& q = direct.generalized_coordinates(blade);
+    const Eigen::VectorXd& qd = direct.generalized_velocities(blade);
+    EXPECT_LT((deferred.generalized_coordinates(blade) - q).norm(), 1e-10 * q.norm());
+    EXPECT_LT((deferred.generalized_velocities(blade) - qd).norm(), 1e-10 * qd.norm());
+  }
+  EXPECT_GT(direct.generalized_coordinates(0).norm(), 1e-3);  // the blades did move
+}
+
 }  // namespace
 }  // namespace heliflex::rotor

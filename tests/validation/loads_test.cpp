@@ -146,4 +146,68 @@ TEST(HubLoads, MomentTransferToCg) {
 }
 
 }  // namespace
+// The rotor as a rigid body (rigid_rotor_inertia): N uniform blades of m kg/m from the root
+// offset e to R at precone beta. Closed forms, per blade with s along the blade from the root:
+// rho = e (cos psi, sin psi, 0) + s (cos beta cos psi, cos beta sin psi, sin beta); mass N m L,
+// first moment (0, 0, N m sin(beta) L^2 / 2), J_zz = N m int (e + s cos beta)^2 ds, J_xx = J_yy
+// = J_zz / 2 + N m sin^2(beta) L^3 / 3, no products of inertia (sum of cos psi = 0 for N >= 3).
+// 400 midpoint elements: quadrature error below 1e-5 of each value.
+TEST(RigidRotor, UniformBladesAgainstClosedForm) {
+  const int N = 4, n = 400;
+  const double e = 0.3, R = 5.0, m = 6.0, beta = 0.05, L = R - e;
+  std::vector<double> r, w, mass;
+  for (int i = 0; i < n; ++i) {
+    r.push_back(e + (i + 0.5) * L / n);
+    w.push_back(L / n);
+    mass.push_back(m);
+  }
+  const RigidRotorInertia body = rigid_rotor_inertia(r, w, mass, e, beta, N, 0.3);
+  const double cb = std::cos(beta), sb = std::sin(beta);
+  const double jzz = N * m * (e * e * L + e * cb * L * L + cb * cb * L * L * L / 3);
+  const double jxx = jzz / 2 + N * m * sb * sb * L * L * L / 3;
+  EXPECT_NEAR(body.mass, N * m * L, 1e-9);
+  EXPECT_NEAR(body.first_moment.head<2>().norm(), 0.0, 1e-9);
+  EXPECT_NEAR(body.first_moment.z(), N * m * sb * L * L / 2, 1e-5 * N * m * sb * L * L / 2);
+  EXPECT_NEAR(body.inertia(2, 2), jzz, 1e-5 * jzz);
+  EXPECT_NEAR(body.inertia(0, 0), jxx, 1e-5 * jxx);
+  EXPECT_NEAR(body.inertia(1, 1), jxx, 1e-5 * jxx);
+  EXPECT_NEAR(body.inertia(0, 1), 0.0, 1e-9 * jzz);
+  EXPECT_NEAR(body.inertia(0, 2), 0.0, 1e-9 * jzz);
+  EXPECT_NEAR(body.inertia(1, 2), 0.0, 1e-9 * jzz);
+  // Axisymmetric for three or more blades whatever the azimuth, not for two.
+  EXPECT_LT((rigid_rotor_inertia(r, w, mass, e, beta, 3, 0.0).inertia -
+             rigid_rotor_inertia(r, w, mass, e, beta, 3, 1.0).inertia)
+                .norm(),
+            1e-9 * jzz);
+  EXPECT_GT((rigid_rotor_inertia(r, w, mass, e, beta, 2, 0.0).inertia -
+             rigid_rotor_inertia(r, w, mass, e, beta, 2, 1.0).inertia)
+                .norm(),
+            0.1 * jzz);
+}
+
+// rigid_rotor_reaction is D'Alembert's load of a rigid body: -M a for a translation, -J alpha
+// about the axis for an angular acceleration along it, nothing for a steady spin of an
+// axisymmetric body about its axis, and the gyroscopic omega x (J omega) otherwise.
+TEST(RigidRotor, ReactionOfARigidBody) {
+  RigidRotorInertia body;
+  body.mass = 120;
+  body.first_moment = Vec3(0, 0, 6);
+  body.inertia = Vec3(400, 400, 800).asDiagonal();
+  const Vec3 a(1, -2, 3);
+  HubLoads h = rigid_rotor_reaction(body, a, Vec3::Zero(), Vec3::Zero());
+  EXPECT_LT((h.force_o + body.mass * a).norm(), 1e-12);
+  EXPECT_LT((h.moment_o + body.first_moment.cross(a)).norm(), 1e-12);
+  h = rigid_rotor_reaction(body, Vec3::Zero(), Vec3::Zero(), Vec3(0, 0, 2));
+  EXPECT_LT((h.moment_o - Vec3(0, 0, -1600)).norm(), 1e-12);
+  EXPECT_LT(h.force_o.norm(), 1e-12);
+  h = rigid_rotor_reaction(body, Vec3::Zero(), Vec3(0, 0, 40), Vec3::Zero());
+  EXPECT_LT(h.force_o.norm() + h.moment_o.norm(), 1e-12);
+  // omega = (0.3, 0, 40): omega x J omega = (0.3, 0, 40) x (120, 0, 32000) = (0, -4800, 0).
+  const Vec3 w(0.3, 0, 40);
+  h = rigid_rotor_reaction(body, Vec3::Zero(), w, Vec3::Zero());
+  const Vec3 Jw(400 * 0.3, 0, 800 * 40);
+  EXPECT_LT((h.moment_o + w.cross(Jw)).norm(), 1e-9);
+  EXPECT_NEAR(h.moment_o.y(), 0.3 * 32000 - 40 * 120, 1e-9);
+}
+
 }  // namespace heliflex::rotor

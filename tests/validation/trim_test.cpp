@@ -333,6 +333,54 @@ TEST(TrimBo105, FlightFromTrimStartsInEquilibrium) {
   EXPECT_LT(max_dv, 0.1);
 }
 
+// The fuselage's accelerations in the blades (fidelity.hub_accelerations, the default) add no
+// numerical oscillation to the coupled march. Fed back with the staggered coupling's one-step
+// lag, the same accelerations first diverged (roll acceleration x -1.24 per step: NaN within
+// 0.1 s), then, with the rigid rotor's inertia moved into the airframe's, rang at two steps
+// per cycle (rms second difference of the roll acceleration 5.4 rad/s^2 in a doublet against
+// 0.35 without accelerations, 6 modes; measured in session 17). With the blades advanced on
+// the accelerations of their own step (ElasticRotor::deferred_advance) the roll acceleration
+// of a lateral-cyclic doublet flown from the trim is no rougher than without accelerations
+// (measured 0.24 against 0.35 at the main job's fidelity); asserted: at most 1.2 times. A
+// regression of our own model, not a reference solution.
+TEST(TrimBo105, HubAccelerationsAddNoTwoStepOscillation) {
+  const std::string doublet =
+      "controls: {inputs: [{control: theta1c, shape: doublet, start_s: 0.1, width_s: 0.3, "
+      "amplitude_deg: 1.0}]}\n";
+  auto roughness = [&](bool accelerations) {
+    const Scenario s = trim80(fmt::format("modes_per_dof: 3, elements: 20, modal_damping: 0.05, "
+                                          "hub_accelerations: {}",
+                                          accelerations),
+                              doublet);
+    const TrimSolution t = trim_free_flight(s);
+    EXPECT_TRUE(t.converged);
+    const Scenario flight = flight_from(s, t);
+    const std::string dir =
+        (std::filesystem::temp_directory_path() / fmt::format("heliflex-hub-acc-{}", accelerations))
+            .string();
+    {
+      Recorder rec(dir);
+      fly_from_trim(s, flight, t, &rec);
+    }
+    std::vector<double> p_dot;
+    for (const auto& v : csv_rows(dir + "/airframe_state.csv")) p_dot.push_back(v[21]);
+    double sum = 0;
+    for (std::size_t k = 2; k < p_dot.size(); ++k)
+      sum += std::pow(p_dot[k] - 2 * p_dot[k - 1] + p_dot[k - 2], 2);
+    std::filesystem::remove_all(dir);
+    EXPECT_GT(p_dot.size(), 400u);
+    return std::sqrt(sum / static_cast<double>(p_dot.size() - 2));
+  };
+  const double with = roughness(true), without = roughness(false);
+  std::printf(
+      "rms second difference of p_dot: %.3f rad/s^2 with hub accelerations, %.3f "
+      "without\n",
+      with, without);
+  EXPECT_TRUE(std::isfinite(with));
+  EXPECT_LT(with, 1.2 * without);
+  EXPECT_GT(without, 0.0);
+}
+
 }  // namespace
 }  // namespace heliflex
 

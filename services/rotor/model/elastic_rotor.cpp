@@ -60,6 +60,22 @@ ElasticRotor::ElasticRotor(const BladeDefinition& blade, const RotorConfig& cfg)
     root_slope_f_(i) = modes_.flap.shape(i, blade.root_m()).d1;
     root_slope_l_(i) = modes_.lag.shape(i, blade.root_m()).d1;
   }
+  if (cfg.deferred_advance) {
+    shapes_f_.resize(n_, cfg.elements);
+    shapes_l_.resize(n_, cfg.elements);
+    shapes_t_.resize(n_, cfg.elements);
+    for (int e = 0; e < cfg.elements; ++e) {
+      shapes_f_.col(e) = xf_[static_cast<std::size_t>(e)];
+      shapes_l_.col(e) = xl_[static_cast<std::size_t>(e)];
+      shapes_t_.col(e) = xt_[static_cast<std::size_t>(e)];
+    }
+    rows_f_.resize(cfg.elements, 6);
+    rows_l_.resize(cfg.elements, 6);
+    rows_t_.resize(cfg.elements, 6);
+    pending_forcing_.assign(static_cast<std::size_t>(cfg.blades), Eigen::VectorXd::Zero(3 * n_));
+    forcing_gradient_.assign(static_cast<std::size_t>(cfg.blades),
+                             Eigen::MatrixXd::Zero(3 * n_, 6));
+  }
   psi_.assign(static_cast<std::size_t>(cfg.blades), 0.0);
   beta_tip_ = zeta_tip_ = psi_;
   for (double rs : cfg.load_stations) {
@@ -81,6 +97,7 @@ void ElasticRotor::set_state(int blade, const Eigen::VectorXd& q, const Eigen::V
   const auto b = static_cast<std::size_t>(blade);
   response_[b].reset(q, q_dot);
   last_forcing_[b].setZero();
+  pending_ = false;
 }
 
 ElasticRotor::State ElasticRotor::state() const {
@@ -88,12 +105,18 @@ ElasticRotor::State ElasticRotor::state() const {
   for (const auto& r : response_) s.response.push_back(r.state());
   s.last_forcing = last_forcing_;
   for (const auto& d : fd_) s.differences.push_back(d.state());
+  s.pending = pending_;
+  s.pending_forcing = pending_forcing_;
+  s.forcing_gradient = forcing_gradient_;
+  s.predicted_acceleration = predicted_acc_;
+  s.predicted_rates_dot = predicted_rates_dot_;
   return s;
 }
 
 void ElasticRotor::set_state(const State& s) {
   if (s.response.size() != response_.size() || s.last_forcing.size() != last_forcing_.size() ||
-      s.differences.size() != fd_.size())
+      s.differences.size() != fd_.size() || s.pending_forcing.size() != pending_forcing_.size() ||
+      s.forcing_gradient.size() != forcing_gradient_.size())
     throw std::invalid_argument("ElasticRotor::set_state: state of another rotor");
   for (std::size_t b = 0; b < last_forcing_.size(); ++b)
     if (s.last_forcing[b].size() != last_forcing_[b].size())
@@ -101,6 +124,22 @@ void ElasticRotor::set_state(const State& s) {
   for (std::size_t b = 0; b < response_.size(); ++b) response_[b].set_state(s.response[b]);
   last_forcing_ = s.last_forcing;
   for (std::size_t b = 0; b < fd_.size(); ++b) fd_[b].set_state(s.differences[b]);
+  pending_ = s.pending;
+  pending_forcing_ = s.pending_forcing;
+  forcing_gradient_ = s.forcing_gradient;
+  predicted_acc_ = s.predicted_acceleration;
+  predicted_rates_dot_ = s.predicted_rates_dot;
+}
+
+void ElasticRotor::advance(const Vec3& acc_o, const Vec3& rates_dot_o) {
+  if (!pending_) return;
+  correction_ << acc_o - predicted_acc_, rates_dot_o - predicted_rates_dot_;
+  for (std::size_t b = 0; b < response_.size(); ++b) {
+    last_forcing_[b] = pending_forcing_[b];
+    last_forcing_[b].noalias() += forcing_gradient_[b] * correction_;
+    response_[b].advance(last_forcing_[b]);
+  }
+  pending_ = false;
 }
 
 ElementMotionInput ElasticRotor::motion_base(Angle azimuth, const Mat3& A, double r_m) const {
@@ -114,6 +153,9 @@ ElementMotionInput ElasticRotor::motion_base(Angle azimuth, const Mat3& A, doubl
 }
 
 void ElasticRotor::step(double t, const RotorInputs& in, Aerodynamics& aero, RotorOutputs& out) {
+  if (pending_)
+    throw std::logic_error("ElasticRotor::step: the last step is not advanced (advance())");
+  const bool defer = cfg_.deferred_advance;
   const double W = cfg_.omega, L = blade_.length_m();
   const int nb = cfg_.blades;
   out.force_o.setZero();
@@ -224,6 +266,22 @@ void ElasticRotor::step(double t, const RotorInputs& in, Aerodynamics& aero, Rot
       Q_.segment(0, n_) += ff * dr * xf_[E];
       Q_.segment(n_, n_) += fl * dr * xl_[E];
       Q_.segment(2 * n_, n_) += mt * dr * xt_[E];
+      if (defer) {
+        // d a_cg = d a + d alpha x rho (rho: the element's CG from the hub centre); the
+        // forcing's D'Alembert terms are -m d a_cg in ff, fl and, through the CG offset, mt:
+        // their rows per element here, summed over the mode shapes after the loop.
+        const Vec3 rho = mo.position_o + r_off, c = ex.cross(r_off);
+        const double md = p.mass * dr;
+        rows_f_.row(e) << -md * ez.transpose(), -md * rho.cross(ez).transpose();
+        rows_l_.row(e) << md * ey.transpose(), md * rho.cross(ey).transpose();
+        rows_t_.row(e) << -md * c.transpose(), -md * rho.cross(c).transpose();
+      }
+    }
+    if (defer) {
+      Eigen::MatrixXd& grad = forcing_gradient_[static_cast<std::size_t>(b)];
+      grad.middleRows(0, n_).noalias() = shapes_f_.lazyProduct(rows_f_);
+      grad.middleRows(n_, n_).noalias() = shapes_l_.lazyProduct(rows_l_);
+      grad.middleRows(2 * n_, n_).noalias() = shapes_t_.lazyProduct(rows_t_);
     }
     const Vec3 r_ai(blade_.root_m() * az_cs.c, blade_.root_m() * az_cs.s, 0.0);
     const BladeHubLoads h = blade_hub_loads(samples_, r_ai);
@@ -245,8 +303,17 @@ void ElasticRotor::step(double t, const RotorInputs& in, Aerodynamics& aero, Rot
     out.tip_lag_m[static_cast<std::size_t>(b)] = tip_l;
     beta_tip[static_cast<std::size_t>(b)] = std::asin(tip_f / L);
     zeta_tip[static_cast<std::size_t>(b)] = std::asin(tip_l / L);
-    last_forcing_[static_cast<std::size_t>(b)] = Q_;
-    response_[static_cast<std::size_t>(b)].advance(Q_);
+    if (defer) {
+      pending_forcing_[static_cast<std::size_t>(b)] = Q_;
+    } else {
+      last_forcing_[static_cast<std::size_t>(b)] = Q_;
+      response_[static_cast<std::size_t>(b)].advance(Q_);
+    }
+  }
+  if (defer) {
+    pending_ = true;
+    predicted_acc_ = in.hub.acceleration_o;
+    predicted_rates_dot_ = in.hub.rates_dot_o;
   }
   out.azimuth = std::fmod(W * t, 2 * std::numbers::pi);
   if (nb >= 3) {

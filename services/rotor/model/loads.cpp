@@ -1,5 +1,8 @@
 #include "heliflex/rotor/loads.hpp"
 
+#include <cmath>
+#include <numbers>
+
 namespace heliflex::rotor {
 
 ElementLoadO element_load(const Mat3& T, const Vec3& f_aero, const Vec3& m_aero, const Vec3& a_b,
@@ -22,6 +25,35 @@ BladeHubLoads blade_hub_loads(const std::vector<ElementLoadSample>& el, const Ve
   }
   b.moment_o = b.root_moment_o + r_ai.cross(b.force_o);  // T_i = T_root + r_Ai x F_i
   return b;
+}
+
+RigidRotorInertia rigid_rotor_inertia(const std::vector<double>& r_m,
+                                      const std::vector<double>& width_m,
+                                      const std::vector<double>& mass_per_length, double root_m,
+                                      double precone, int blades, double psi_1) {
+  RigidRotorInertia body;
+  for (int b = 0; b < blades; ++b) {
+    const double psi = psi_1 + 2 * std::numbers::pi * b / blades;
+    const Vec3 ex = blade_frame(0.0, precone, 0.0, psi).transpose().col(0);  // along the blade
+    const Vec3 root(root_m * std::cos(psi), root_m * std::sin(psi), 0.0);
+    for (std::size_t e = 0; e < r_m.size(); ++e) {
+      const double m = mass_per_length[e] * width_m[e];
+      const Vec3 rho = root + (r_m[e] - root_m) * ex;
+      body.mass += m;
+      body.first_moment += m * rho;
+      body.inertia += m * (rho.squaredNorm() * Mat3::Identity() - rho * rho.transpose());
+    }
+  }
+  return body;
+}
+
+HubLoads rigid_rotor_reaction(const RigidRotorInertia& body, const Vec3& a, const Vec3& w,
+                              const Vec3& w_dot) {
+  const Vec3& S = body.first_moment;
+  HubLoads h;
+  h.force_o = -(body.mass * a + w_dot.cross(S) + w.cross(w.cross(S)));
+  h.moment_o = -(S.cross(a) + body.inertia * w_dot + w.cross(body.inertia * w));
+  return h;
 }
 
 FuselageRotorLoads rotor_loads_on_fuselage(const Mat3& G, const Vec3& force_o, const Vec3& moment_o,

@@ -43,6 +43,7 @@ RotorConfig config_of(const RotorInstallation& inst, const RotorFidelity& f, dou
   c.cosine_spacing = f.cosine_spacing;
   c.backward_difference_rates = f.backward_difference_rates;
   c.load_stations = f.load_stations;
+  c.deferred_advance = f.hub_accelerations;
   return c;
 }
 }  // namespace
@@ -73,6 +74,9 @@ RotorRole::RotorRole(const RotorInstallation& inst, const RotorFidelity& fid, do
                       on_rotor_constants());
     unsteady_->set_inflow(induced);
   }
+  for (const auto& p : rotor_.element_properties()) element_mass_.push_back(p.mass);
+  rigid_ = rigid_rotor_inertia(rotor_.element_radii(), rotor_.element_widths(), element_mass_,
+                               rotor_.blade().root_m(), inst.precone, inst.blades);
 }
 
 heliflex::RotorOutput RotorRole::make_output() const {
@@ -99,12 +103,18 @@ void RotorRole::step(const heliflex::ControlSample& c, const heliflex::AirframeS
   in.theta0 = c.theta0;
   in.theta1s = c.theta1s;
   in.theta1c = c.theta1c;
-  // See RotorFidelity::hub_accelerations: by default the hub's linear and angular
-  // accelerations are not fed back (measured unstable with the one-step lag of the coupling).
+  // See RotorFidelity::hub_accelerations.
   const bool acc = fid_.hub_accelerations;
+
   in.hub = hub_motion(gamma_, to_vec3(a.velocity), to_vec3(a.rates),
                       acc ? to_vec3(a.velocity_dot) : Vec3::Zero(),
                       acc ? to_vec3(a.rates_dot) : Vec3::Zero(), inst_.hub_height, inst_.cg_ahead);
+  // The last step's blades move on with this sample's accelerations: the airframe's, from the
+  // loads of that step (see RotorFidelity::hub_accelerations).
+  rotor_.advance(in.hub.acceleration_o, in.hub.rates_dot_o);
+  const Eigen::VectorXd& q = rotor_.generalized_coordinates(0);  // at t, as the whole sample
+  for (Eigen::Index i = 0; i < q.size(); ++i)
+    out.state.modal_states[static_cast<std::size_t>(i)] = q(i);
   Aerodynamics& aero = unsteady_ ? static_cast<Aerodynamics&>(*unsteady_) : aero_;
   rotor_.step(t + time_offset_, in, aero, out_);
   const AeroPower split = aero.take_power();
@@ -117,8 +127,20 @@ void RotorRole::step(const heliflex::ControlSample& c, const heliflex::AirframeS
   if (curvature_)
     curvature_->advance(in.hub.velocity_o, in.hub.rates_o, out_.flap.x1c, out_.flap.x1s,
                         peters_he_ ? peters_he_->first_harmonic() : inflow_.first_harmonic(), dt);
-  const FuselageRotorLoads f = rotor_loads_on_fuselage(gamma_, out_.force_o, out_.moment_o,
-                                                       inst_.hub_height, inst_.cg_ahead);
+  HubLoads on_fuselage{out_.force_o, out_.moment_o};
+  if (acc) {
+    // With fewer than three blades the rigid rotor's inertia turns with the azimuth.
+    if (inst_.blades < 3)
+      rigid_ = rigid_rotor_inertia(rotor_.element_radii(), rotor_.element_widths(), element_mass_,
+                                   rotor_.blade().root_m(), inst_.precone, inst_.blades,
+                                   inst_.omega * (t + time_offset_));
+    const HubLoads rigid =
+        rigid_rotor_reaction(rigid_, in.hub.acceleration_o, in.hub.rates_o, in.hub.rates_dot_o);
+    on_fuselage.force_o -= rigid.force_o;
+    on_fuselage.moment_o -= rigid.moment_o;
+  }
+  const FuselageRotorLoads f = rotor_loads_on_fuselage(
+      gamma_, on_fuselage.force_o, on_fuselage.moment_o, inst_.hub_height, inst_.cg_ahead);
   auto& L = out.loads;
   L.step = k;
   L.t = t;
@@ -154,8 +176,6 @@ void RotorRole::step(const heliflex::ControlSample& c, const heliflex::AirframeS
       bl.torsion_moment[j] = m.torsion;
     }
   }
-  const Eigen::VectorXd& q = rotor_.generalized_coordinates(0);
-  for (Eigen::Index i = 0; i < q.size(); ++i) S.modal_states[static_cast<std::size_t>(i)] = q(i);
 }
 
 RotorRole::State RotorRole::state() const {

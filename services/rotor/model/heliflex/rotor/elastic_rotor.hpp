@@ -94,6 +94,14 @@ struct RotorConfig {
   // modal coordinates: those refer to t - dt (they need the sample after t), and are moved to t
   // by one Taylor step (w'(t) = w'(t-dt) + dt w''(t-dt)).
   bool backward_difference_rates = false;
+  // Same-step hub accelerations (RotorFidelity::hub_accelerations): step() computes the loads
+  // and the modal forcing with the hub accelerations it is given (a prediction) and also the
+  // forcing's linear dependence on them, and leaves the blades where they are; advance() then
+  // corrects the forcing to the accelerations of that step once the airframe has them and
+  // moves the blades to t + dt. The forcing depends on the hub's linear and angular
+  // accelerations only through the D'Alembert terms -m (a + alpha x rho) of Eqs. 49-50, so the
+  // correction is exact.
+  bool deferred_advance = false;
 };
 
 struct RotorInputs {
@@ -118,27 +126,48 @@ struct RotorOutputs {
 class ElasticRotor {
  public:
   ElasticRotor(const BladeDefinition& blade, const RotorConfig& cfg);
-  // Loads at time t from the current state, then advances the blades to t + dt.
+  // Loads at time t from the current state, then advances the blades to t + dt (with
+  // deferred_advance: once advance() is called).
   void step(double t, const RotorInputs& in, Aerodynamics& aero, RotorOutputs& out);
+  // With deferred_advance: the last step's forcing with the hub's acceleration and angular
+  // acceleration (in O) of that step instead of the predicted ones, and the blades moved on.
+  // Does nothing when no step is pending.
+  void advance(const Vec3& hub_acceleration_o, const Vec3& hub_rates_dot_o);
+  // The pending step advanced with the accelerations it was computed with.
+  void advance_as_predicted() { advance(predicted_acc_, predicted_rates_dot_); }
+  bool advance_pending() const { return pending_; }
   const ModalResult& modes() const { return modes_; }
   const std::vector<double>& element_radii() const { return r_; }       // m
   const std::vector<double>& element_widths() const { return width_; }  // m
   const RotorConfig& config() const { return cfg_; }
+  const BladeDefinition& blade() const { return blade_; }
+  const std::vector<BladeStation>& element_properties() const { return props_; }
   // Sets a blade's modal state (test fixture); its forcing history restarts.
   void set_state(int blade, const Eigen::VectorXd& q, const Eigen::VectorXd& q_dot);
   // All that carries from one step to the next, per blade: the modal response with its forcing
   // history, the last forcing (the accelerations of the next step) and, with
   // backward_difference_rates, the past samples of Eqs. 47-48.
+  // With deferred_advance, also the pending step's forcing, its dependence on the hub
+  // accelerations and the accelerations it was computed with.
   struct State {
     std::vector<ModalResponse::State> response;
     std::vector<Eigen::VectorXd> last_forcing;
     std::vector<BackwardDifferences::State> differences;
+    bool pending = false;
+    std::vector<Eigen::VectorXd> pending_forcing;
+    std::vector<Eigen::MatrixXd> forcing_gradient;
+    Vec3 predicted_acceleration = Vec3::Zero(), predicted_rates_dot = Vec3::Zero();
     bool operator==(const State&) const = default;
     template <class V, class S>
     static void fields(V& v, S& s) {
       v("response", s.response);
       v("last_forcing", s.last_forcing);
       v("differences", s.differences);
+      v("pending", s.pending);
+      v("pending_forcing", s.pending_forcing);
+      v("forcing_gradient", s.forcing_gradient);
+      v("predicted_acceleration", s.predicted_acceleration);
+      v("predicted_rates_dot", s.predicted_rates_dot);
     }
   };
   State state() const;
@@ -173,7 +202,16 @@ class ElasticRotor {
   std::vector<BackwardDifferences> fd_;            // per blade (backward_difference_rates)
   Eigen::VectorXd fd_qd_, fd_qdd_, qd_use_;
   Eigen::VectorXd root_slope_f_, root_slope_l_;  // mode slopes at the hinge
-  std::vector<Eigen::VectorXd> sf_, sl_;         // flap / lag shapes at the stations
+  // deferred_advance: per blade, the pending forcing and its gradient d Q / d (a, alpha)
+  // (3 n x 6), and the hub accelerations it was computed with (in O).
+  bool pending_ = false;
+  std::vector<Eigen::VectorXd> pending_forcing_;
+  std::vector<Eigen::MatrixXd> forcing_gradient_;
+  Vec3 predicted_acc_ = Vec3::Zero(), predicted_rates_dot_ = Vec3::Zero();
+  Eigen::Matrix<double, 6, 1> correction_;
+  Eigen::MatrixXd shapes_f_, shapes_l_, shapes_t_;  // n x elements: the mode shapes there
+  Eigen::Matrix<double, Eigen::Dynamic, 6> rows_f_, rows_l_, rows_t_;  // per element (scratch)
+  std::vector<Eigen::VectorXd> sf_, sl_;  // flap / lag shapes at the stations
 };
 
 }  // namespace heliflex::rotor

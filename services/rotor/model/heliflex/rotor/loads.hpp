@@ -34,6 +34,34 @@ struct BladeHubLoads {
 };
 BladeHubLoads blade_hub_loads(const std::vector<ElementLoadSample>& elements, const Vec3& r_ai_o);
 
+// The rotor as a rigid body fixed to the hub: its undeformed blades (at the precone, without
+// pitch, elastic deflection or chordwise CG offset) carried along by the hub's motion but not
+// spinning. The airframe's mass and inertia (the aircraft's, measured with the rotor) already
+// contain this body, so when the hub's accelerations are fed into the blades
+// (RotorFidelity::hub_accelerations) its inertial reaction is taken out of the loads on the
+// fuselage (rigid_rotor_reaction): the airframe carries it implicitly, in the same step, and
+// only the blades' elastic and spinning response is exchanged with the one-step lag of the
+// staggered coupling (an added-mass partitioning; services/rotor/README.md "Coupling").
+struct RigidRotorInertia {
+  double mass = 0;                   // kg, all blades
+  Vec3 first_moment = Vec3::Zero();  // kg m, sum of m rho about the hub centre, in O
+  Mat3 inertia = Mat3::Zero();       // kg m^2, about the hub centre, in O
+};
+// Blades of `blades` equally spaced copies at azimuths psi_1 + 2 pi b / blades; element centres
+// r_m (m from the rotor axis) with widths (m) and masses per length (kg/m), root at root_m.
+// For three or more blades the result does not depend on psi_1.
+RigidRotorInertia rigid_rotor_inertia(const std::vector<double>& r_m,
+                                      const std::vector<double>& width_m,
+                                      const std::vector<double>& mass_per_length, double root_m,
+                                      double precone, int blades, double psi_1 = 0.0);
+// D'Alembert loads on the hub of that rigid body (force, and moment about the hub centre, in O)
+// for the hub's absolute acceleration, its angular velocity and angular acceleration (in O).
+struct HubLoads {
+  Vec3 force_o = Vec3::Zero(), moment_o = Vec3::Zero();
+};
+HubLoads rigid_rotor_reaction(const RigidRotorInertia& body, const Vec3& hub_acceleration_o,
+                              const Vec3& rates_o, const Vec3& rates_dot_o);
+
 // Eqs. 56-57: rotor force on the fuselage and moment about the CG, fus axes.
 struct FuselageRotorLoads {
   Vec3 force_fus, moment_fus;

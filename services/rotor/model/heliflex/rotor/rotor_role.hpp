@@ -35,13 +35,12 @@ struct RotorFidelity {
   int elements = 20;
   double modal_damping = 0.0;
   // Feed the airframe's published accelerations (state k+1, loads of step k held) into the hub
-  // kinematics (Eqs. 18-19). Off by default: with the one-step lag of the staggered coupling,
-  // the blades' inertial reaction to the hub acceleration is fed back explicitly, and the
-  // untrimmed Bo 105 diverged within 0.12 s (an added-mass instability; measured). Off, the
-  // hub velocity and the body rates (with their gyroscopic and Coriolis terms) still enter;
-  // only the hub's acceleration terms of Eq. 19 are left out. Approximate: see
-  // services/rotor/README.md.
-  bool hub_accelerations = false;
+  // kinematics (Eqs. 18-19), and take the rigid rotor's inertial reaction out of the loads on
+  // the fuselage, whose mass and inertia already carry it (rigid_rotor_reaction, loads.hpp).
+  // Off, the hub's acceleration terms of Eq. 19 are left out (the hub velocity and the body
+  // rates, with their gyroscopic and Coriolis terms, still enter) and the loads on the
+  // fuselage are the hub loads as they are. See services/rotor/README.md "Coupling".
+  bool hub_accelerations = true;
   bool cosine_spacing = false;  // element distribution: uniform (default) or cosine
   // Leishman-Beddoes unsteady aerodynamics instead of the quasi-steady tables; with the rotor's
   // dynamic inflow, without the circulatory (shed-wake) lag, which the inflow already carries.
@@ -71,7 +70,13 @@ class RotorRole final : public heliflex::RotorModel {
   void step(const heliflex::ControlSample& c, const heliflex::AirframeSample& a, std::int64_t k,
             double t, double dt, heliflex::RotorOutput& out) override;
   heliflex::RotorOutput make_output() const override;
-  void set_time_offset(double offset_s) override { time_offset_ = offset_s; }
+  // The flight starts (after a trim): a step still pending from the held march ends with the
+  // held motion it was computed with, not with the flight's first airframe sample, whose
+  // accelerations belong to no step of the trim.
+  void set_time_offset(double offset_s) override {
+    time_offset_ = offset_s;
+    rotor_.advance_as_predicted();
+  }
   // The wake curvature when the fidelity asks for it, else nullptr (tests, diagnostics).
   const WakeCurvature* wake_curvature() const { return curvature_ ? &*curvature_ : nullptr; }
 
@@ -112,7 +117,10 @@ class RotorRole final : public heliflex::RotorModel {
   std::optional<PetersHeInflow> peters_he_;
   std::optional<WakeCurvature> curvature_;
   RotorOutputs out_;
-  double time_offset_ = 0;  // s, internal clock minus the run's
+  // The undeformed rotor as a rigid body on the hub, with hub_accelerations (loads.hpp).
+  RigidRotorInertia rigid_;
+  std::vector<double> element_mass_;  // kg/m at the element centres
+  double time_offset_ = 0;            // s, internal clock minus the run's
 };
 
 }  // namespace heliflex::rotor
