@@ -3,7 +3,7 @@
 # in-process harness and the DDS shells that run models are in services/.
 add_library(heliflex_core
   yaml_fields.cpp scenario.cpp control_schedule.cpp recorder.cpp recorder_hdf5.cpp
-  report.cpp state_archive.cpp checkpoint.cpp
+  report.cpp state_archive.cpp checkpoint.cpp messages.cpp
   atmosphere.cpp build_id.cpp schema.cpp config_schemas.cpp
   data_dir.cpp shm_files.cpp gnuplot.cpp)
 target_include_directories(heliflex_core PUBLIC

@@ -20,10 +20,22 @@ class ConfigError : public std::runtime_error {
   std::string key_;
 };
 
+// A model produced a value that is not finite (NaN or infinite) at a step: the run has diverged.
+// The message names the step, its time and what was not finite. In process the recording ends at
+// the step before (flushed); over DDS the service reports it as its error and the supervisor
+// ends the run naming the service.
+class DivergedError : public std::runtime_error {
+ public:
+  DivergedError(long long step, double t_s, const std::string& what)
+      : std::runtime_error("the run diverged at step " + std::to_string(step) + " (t = " +
+                           std::to_string(t_s) + " s): " + what + " not finite (NaN or infinite)") {
+  }
+};
+
 // Documented process exit codes (deploy/README.md "Exit codes").
 namespace exit_code {
 inline constexpr int kOk = 0;
-inline constexpr int kInternal = 1;   // unexpected failure (bug, I/O error)
+inline constexpr int kInternal = 1;   // unexpected failure (bug, I/O error), or diverged
 inline constexpr int kConfig = 2;     // bad command line or configuration
 inline constexpr int kPeerFault = 3;  // a peer died, hung, was missing or duplicated; deadline
 inline constexpr int kAborted = 4;    // the supervisor aborted the run

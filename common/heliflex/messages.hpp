@@ -122,4 +122,10 @@ struct RotorOutput {
   RotorPowerSplit power_split;
 };
 
+// True if every floating-point field of a step input is finite. A DDS service rejects and
+// counts a received sample that is not; a model that produces one has diverged.
+bool all_finite(const ControlSample& c);
+bool all_finite(const AirframeSample& a);
+bool all_finite(const RotorLoadsSample& l);
+
 }  // namespace heliflex

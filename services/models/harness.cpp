@@ -2,7 +2,16 @@
 
 #include <chrono>
 
+#include "heliflex/errors.hpp"
+
 namespace heliflex {
+
+namespace {
+[[noreturn]] void diverged(Recorder* rec, std::int64_t k, double t, const char* what) {
+  if (rec) rec->flush();
+  throw DivergedError(k, t, what);
+}
+}  // namespace
 
 HarnessResult run_in_process(const Scenario& s, Recorder* rec) {
   auto controls = make_controls_model(s);
@@ -37,7 +46,9 @@ HarnessResult run_in_process(const Scenario& s, Recorder* rec, ControlsModel& co
     if (controls->needs_airframe()) controls->set_airframe(af);
     const ControlSample c = controls->inputs(k, t);
     rotor->step(c, af, k, t, s.dt_s, out);
+    if (!all_finite(out.loads)) diverged(rec, k, t, "the rotor's loads are");
     af = airframe->step(c, out.loads, k, t, s.dt_s);
+    if (!all_finite(af)) diverged(rec, k, t, "the airframe's state is");
     res.step_wall_us.push_back(
         std::chrono::duration<double, std::micro>(clock::now() - ts).count());
     if (rec) {

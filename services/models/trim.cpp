@@ -336,6 +336,10 @@ Eigen::Matrix<double, N, 1> newton(F&& residual, Accept&& accept, Eigen::Matrix<
   accept();
   for (int it = 0; it < opt.max_iterations; ++it) {
     sol.log.push_back(fmt::format("iteration {}: |r| = {:.3e}", it, r.norm()));
+    if (!std::isfinite(r.norm())) {
+      sol.log.push_back("the residual is not finite: the rotor diverged at this point; stopped");
+      break;
+    }
     if (r.norm() < opt.tolerance) {
       sol.converged = true;
       break;
@@ -350,10 +354,22 @@ Eigen::Matrix<double, N, 1> newton(F&& residual, Accept&& accept, Eigen::Matrix<
     const V dx = J.colPivHouseholderQr().solve(-r);
     double step = 1.0;
     V xn = x + dx, rn = residual(xn);
-    while (rn.norm() > (1 - 1e-4 * step) * r.norm() && step > 1.0 / 32) {
+    // A trial whose residual is not finite (the rotor diverged there) is backtracked too; if
+    // every trial is, the solver stops at the last finite iterate.
+    auto worse = [&] {
+      return !std::isfinite(rn.norm()) || rn.norm() > (1 - 1e-4 * step) * r.norm();
+    };
+    while (worse() && step > 1.0 / 32) {
       step /= 2;
       xn = x + step * dx;
       rn = residual(xn);
+    }
+    if (!std::isfinite(rn.norm())) {
+      sol.log.push_back(fmt::format(
+          "iteration {}: every trial of the line search diverged (residual not finite); stopped "
+          "at the last finite iterate",
+          it));
+      break;
     }
     x = xn;
     r = rn;

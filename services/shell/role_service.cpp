@@ -292,7 +292,11 @@ class RoleLoop {
       if (const auto rc = trim_loop()) return *rc;
     if (takes_part_)
       if (const auto rc = take_resume_state()) return *rc;
-    return step_loop();
+    try {
+      return step_loop();
+    } catch (const DivergedError& e) {
+      return refuse(std::string(name_) + ": " + e.what(), e.what(), exit_code::kInternal);
+    }
   }
 
  private:
@@ -303,14 +307,15 @@ class RoleLoop {
     return code;
   }
 
-  // Input this service cannot take (a run config, a checkpoint part): logged, in the status as
-  // ERROR; the supervisor reads it and aborts, which is waited for (bounded) so that it is
-  // delivered. Exit 2.
-  int refuse(const std::string& log_line, const std::string& status) {
+  // Input this service cannot take (a run config, a checkpoint part; exit 2), or a model that
+  // diverged (exit 1): logged, in the status as ERROR; the supervisor reads it and aborts, which
+  // is waited for (bounded) so that it is delivered.
+  int refuse(const std::string& log_line, const std::string& status,
+             int code = exit_code::kConfig) {
     spdlog::error("{}", log_line);
     status_.set_state(heliflex::SERVICE_ERROR, status);
     wait_for_command(heliflex::CMD_ABORT, 5.0);
-    return finish(exit_code::kConfig, "");
+    return finish(code, "");
   }
 
   bool wait_for_config() {
@@ -569,6 +574,7 @@ class RoleLoop {
         if (!c || !a) break;
         publish_state_before(k);
         rotor_->step(*c, *a, k, t, dt, rotor_out_);
+        if (!all_finite(rotor_out_.loads)) throw DivergedError(k, t, "the rotor's loads are");
         loads_out_->write(rotor_out_.loads, run_id_);  // the critical path: publish loads first
         to_idl(rotor_out_.state, run_id_, rotor_state_msg_out_);
         rotor_state_w_->write(rotor_state_msg_out_);
@@ -582,6 +588,7 @@ class RoleLoop {
         if (!c || !l) break;
         publish_state_before(k);
         current_airframe_ = airframe_->step(*c, *l, k, t, dt);
+        if (!all_finite(current_airframe_)) throw DivergedError(k, t, "the airframe's state is");
         airframe_out_->write(current_airframe_, run_id_);
       }
       status_.set_step(

@@ -203,6 +203,42 @@ TEST_F(Lockstep, Bo105DistributedEqualsInProcess) {
   }
 }
 
+// A march that diverges (here the Bo 105 at 6 modes with a 20 ms step, far beyond what the
+// explicit blade march resolves) ends the run at the first step whose rotor loads are not
+// finite, naming the step and the service, in process and distributed alike; nothing that is
+// not finite is recorded, and what was recorded before is kept.
+TEST_F(Lockstep, DivergedRunEndsNamingTheServiceAndStep) {
+  init(215);
+  const auto sc = write_scenario("diverges.yaml",
+                                 "system: bo105\naircraft: bo105.yaml\nflight: {speed_kt: 80}\n"
+                                 "fidelity: {modes_per_dof: 6, elements: 20}\n"
+                                 "run: {dt_s: 0.02, duration_s: 1}\n"
+                                 "controls: {trim: {theta0_deg: 8, theta1s_deg: -3}}\n");
+  Process sim(bin("heliflex-sim"), {"--scenario", sc.string(), "--out", (dir_ / "sim").string()},
+              (dir_ / "sim.log").string());
+  ASSERT_TRUE(sim.wait_for(kProcessDeadline));
+  EXPECT_EQ(*sim.exit_code(), 1);
+  const auto in_process = report(dir_ / "sim");
+  EXPECT_EQ(in_process["status"], "error");
+  const std::string why = in_process["error"]["reason"];
+  EXPECT_NE(why.find("the run diverged at step 2 (t = 0.04"), std::string::npos) << why;
+  EXPECT_NE(why.find("the rotor's loads are not finite"), std::string::npos) << why;
+  EXPECT_EQ(count_lines(dir_ / "sim" / "rotor_loads.csv"), 3u);  // header, steps 0 and 1
+  EXPECT_EQ(read_file(dir_ / "sim" / "rotor_loads.csv").find("nan"), std::string::npos);
+
+  FullRun r = start_all(sc, dir_ / "run");
+  ASSERT_TRUE(r.supervisor->wait_for(kProcessDeadline));
+  EXPECT_NE(*r.supervisor->exit_code(), 0);
+  const auto distributed = report(dir_ / "run");
+  EXPECT_EQ(distributed["status"], "error");
+  EXPECT_EQ(distributed["error"]["service"], "rotor");
+  const std::string dwhy = distributed["error"]["reason"];
+  EXPECT_NE(dwhy.find("the run diverged at step 2 (t = 0.04"), std::string::npos) << dwhy;
+  for (auto* p : {r.rotor.get(), r.airframe.get(), r.controls.get()})
+    EXPECT_TRUE(p->wait_for(kProcessDeadline));
+  EXPECT_EQ(*r.rotor->exit_code(), 1);
+}
+
 // --record TOPIC=every:N: the monitor and heliflex-sim keep the same rows (steps k with
 // k % N == 0, every blade of a kept step), byte for byte; a bad spec exits 2 naming --record.
 TEST_F(Lockstep, RecordingRatesAreTheSameInProcessAndDistributed) {

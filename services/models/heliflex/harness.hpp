@@ -32,7 +32,9 @@ struct HarnessCheckpoints {
   std::function<void(std::int64_t step, const AirframeSample& airframe)> write;
 };
 
-// Records every sample to `rec` if it is not null.
+// Records every sample to `rec` if it is not null. A step whose rotor loads or airframe state
+// are not finite ends the run with DivergedError (errors.hpp), the recording flushed up to the
+// step before.
 HarnessResult run_in_process(const Scenario& s, Recorder* rec);
 // The same with given models (e.g. the rotor and airframe of a trim), from `start`.
 HarnessResult run_in_process(const Scenario& s, Recorder* rec, ControlsModel& controls,

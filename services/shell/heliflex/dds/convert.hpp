@@ -44,10 +44,7 @@ TrimSolution from_idl(const heliflex::TrimResult& m);
 bool all_finite(const heliflex::TrimPoint& m);
 bool all_finite(const heliflex::TrimEvaluation& m);
 
-// True if every floating-point field is finite: samples that are not are rejected and counted.
-bool all_finite(const ControlSample& c);
-bool all_finite(const AirframeSample& a);
-bool all_finite(const RotorLoadsSample& l);
+// (The step inputs' all_finite is heliflex::all_finite, messages.hpp.)
 
 const char* state_name(heliflex::ServiceState s);
 
