@@ -12,6 +12,7 @@ PACKAGES=(
   cyclonedds-dev cyclonedds-tools
   clang libclang-rt-14-dev
   libsdl2-dev
+  libcpp-httplib-dev chromium
 )
 missing=()
 for p in "${PACKAGES[@]}"; do

@@ -45,3 +45,19 @@ target_compile_options(heliflex_stick PRIVATE ${HELIFLEX_WARNINGS})
 add_executable(heliflex-stick stick/main.cpp)
 target_link_libraries(heliflex-stick PRIVATE heliflex_stick heliflex_shell)
 target_compile_options(heliflex-stick PRIVATE ${HELIFLEX_WARNINGS})
+
+# heliflex-view: the live view (cpp-httplib, Debian libcpp-httplib-dev, through pkg-config). The
+# page is compiled in: page.html becomes a string in view_page.cpp at configure time.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET GLOBAL cpp-httplib)
+file(READ ${CMAKE_CURRENT_SOURCE_DIR}/view/page.html HELIFLEX_VIEW_PAGE)
+file(WRITE ${CMAKE_BINARY_DIR}/generated/view_page.cpp
+  "// Generated from services/view/page.html by CMake.\nnamespace heliflex::dds {\nextern const char* const kViewPage;\nconst char* const kViewPage = R\"heliflexpage(${HELIFLEX_VIEW_PAGE})heliflexpage\";\n}\n")
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/view/page.html)
+add_library(heliflex_view view/view.cpp ${CMAKE_BINARY_DIR}/generated/view_page.cpp)
+target_include_directories(heliflex_view PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/view)
+target_link_libraries(heliflex_view PUBLIC heliflex_shell PRIVATE PkgConfig::HTTPLIB)
+target_compile_options(heliflex_view PRIVATE ${HELIFLEX_WARNINGS})
+add_executable(heliflex-view view/main.cpp)
+target_link_libraries(heliflex-view PRIVATE heliflex_view)
+target_compile_options(heliflex-view PRIVATE ${HELIFLEX_WARNINGS})

@@ -51,7 +51,7 @@ function(heliflex_process_tests target)
   target_compile_options(${target} PRIVATE ${HELIFLEX_WARNINGS})
   add_dependencies(${target} heliflex-supervisor heliflex-rotor heliflex-airframe
     heliflex-controls heliflex-monitor heliflex-sim heliflex-modes heliflex-section heliflex-probe
-    heliflex-qos-reader heliflex-stick)
+    heliflex-qos-reader heliflex-stick heliflex-view)
 endfunction()
 
 heliflex_process_tests(integration_tests integration/lockstep_test.cpp
@@ -228,3 +228,8 @@ else()
   set_tests_properties(fuzz.unavailable PROPERTIES LABELS fuzz SKIP_RETURN_CODE 77)
 endif()
 endif()
+
+# heliflex-view: live view and replay, the page read back from headless Chromium.
+heliflex_process_tests(view_tests integration/view_test.cpp)
+target_link_libraries(view_tests PRIVATE PkgConfig::HTTPLIB)
+gtest_discover_tests(view_tests PROPERTIES LABELS integration TIMEOUT 120)

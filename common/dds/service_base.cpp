@@ -4,6 +4,7 @@
 #include <spdlog/sinks/stdout_sinks.h>
 #include <spdlog/spdlog.h>
 #include <sys/mman.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cctype>
@@ -26,6 +27,16 @@ extern "C" void on_signal(int) {
   g_stop_requested.store(true);
 }
 }  // namespace
+
+std::string default_observer_name(const std::string& prefix) {
+  char host[65] = {0};
+  gethostname(host, sizeof(host) - 1);
+  std::string h(host);
+  for (char& c : h)
+    if (!std::isalnum(static_cast<unsigned char>(c)) && c != '-' && c != '.') c = '-';
+  if (h.size() > 40) h.resize(40);
+  return prefix + "-" + h + "-" + std::to_string(getpid());
+}
 
 bool valid_run_name(const std::string& n) {
   return !n.empty() && n.size() <= 64 && std::all_of(n.begin(), n.end(), [](char c) {

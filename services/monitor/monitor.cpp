@@ -529,13 +529,7 @@ class Monitor {
 
 // monitor-<host>-<pid>, the host cut and cleaned to the allowed characters.
 std::string default_monitor_name() {
-  char host[65] = {0};
-  gethostname(host, sizeof(host) - 1);
-  std::string h(host);
-  for (char& c : h)
-    if (!std::isalnum(static_cast<unsigned char>(c)) && c != '-' && c != '.') c = '-';
-  if (h.size() > 40) h.resize(40);
-  return "monitor-" + h + "-" + std::to_string(getpid());
+  return default_observer_name("monitor");
 }
 
 int run_monitor(const CommonCli& cli, const MonitorOptions& o) {

@@ -31,6 +31,10 @@ void append_unmatched(std::string& list, const char* what, int matched, int need
 // run_id as string<64>, idl/heliflex.idl).
 bool valid_run_name(const std::string& name);
 
+// An observer's default name: <prefix>-<host>-<pid>, the host cut to 40 characters of the
+// allowed ones (heliflex-monitor: "monitor", heliflex-view: "view").
+std::string default_observer_name(const std::string& prefix);
+
 // SIGINT/SIGTERM set this flag; every loop polls it at least every 50 ms.
 extern std::atomic<bool> g_stop_requested;
 void install_signal_handlers();

@@ -1,0 +1,38 @@
+// heliflex-view's logic (deploy/README.md "Live view"): a read-only observer that serves a web
+// page on HTTP and pushes the run's state to it (server-sent events) at a display rate, from a
+// live run on the DDS domain or from a recorded run folder (--replay).
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "heliflex/dds/service_base.hpp"
+#include "heliflex/messages.hpp"
+
+namespace heliflex::dds {
+
+struct ViewOptions {
+  std::string name;                     // observer name (valid_run_name)
+  std::string http_host = "127.0.0.1";  // loopback unless told otherwise
+  int http_port = 8080;
+  double rate_hz = 30;        // frames pushed per second (the run is decimated to it)
+  std::string replay_dir;     // "" : live; else a run folder's CSV recording
+  double replay_speed = 1.0;  // replay: simulated seconds per wall-clock second
+};
+
+// view-<host>-<pid>, as default_monitor_name.
+std::string default_view_name();
+
+// "ADDR:PORT" -> host and port; ConfigError naming --http otherwise.
+void parse_http_address(const std::string& text, std::string& host, int& port);
+
+// One frame of the page: the newest airframe state, controls and rotor loads, with the values a
+// flight display shows (airspeed, altitude, vertical speed, heading, attitude and rates in
+// display units). Pure: the live view and the replay build frames with it.
+nlohmann::json view_frame(const AirframeSample* airframe, const ControlSample* controls,
+                          const RotorLoadsSample* loads);
+
+// Serves until SIGINT/SIGTERM (live) or, for a replay, until stopped; returns the exit code.
+int run_view(const CommonCli& cli, const ViewOptions& options);
+
+}  // namespace heliflex::dds

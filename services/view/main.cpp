@@ -1,0 +1,71 @@
+// heliflex-view: a live view of a run in the browser (deploy/README.md "Live view"). An observer
+// like heliflex-monitor: it joins and leaves at any time, reads best effort, writes nothing into
+// the run but its own status; it serves a page on --http (loopback by default) and pushes the
+// run's state to it at --rate frames a second. --replay RUN_FOLDER plays a recorded run instead.
+// The command line; the logic is heliflex/view.hpp.
+#include <spdlog/spdlog.h>
+
+#include <filesystem>
+#include <string>
+
+#include "heliflex/build_id.hpp"
+#include "heliflex/errors.hpp"
+#include "heliflex/view.hpp"
+
+using namespace heliflex;
+using namespace heliflex::dds;
+
+int main(int argc, char** argv) {
+  CLI::App app{"heliflex view: the run's state live in the browser, or a recorded run replayed"};
+  app.set_version_flag("--version", version_line());
+  CommonCli cli;
+  cli.dds.transport = "udp";  // as a monitor: never shared memory (a stopped reader holds it)
+  cli.add(app);
+  ViewOptions o;
+  o.name = default_view_name();
+  std::string http = "127.0.0.1:8080";
+  app.add_option("--http", http,
+                 "ADDR:PORT to serve the page on (loopback unless told otherwise, e.g. "
+                 "0.0.0.0:8080 for every interface)")
+      ->capture_default_str();
+  app.add_option("--rate", o.rate_hz, "frames pushed to the page per second")
+      ->capture_default_str()
+      ->check(CLI::Range(1.0, 120.0));
+  app.add_option("--name", o.name,
+                 "this observer's name in the run's status and report (1 to 64 characters of "
+                 "A-Z a-z 0-9 - _ . :)")
+      ->capture_default_str();
+  app.add_option("--replay", o.replay_dir,
+                 "a run folder to replay (its CSV recording) instead of a live run");
+  app.add_option("--speed", o.replay_speed,
+                 "replay: simulated seconds per wall-clock second (the page changes it too)")
+      ->capture_default_str()
+      ->check(CLI::Range(0.01, 100.0));
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int rc = app.exit(e);
+    return rc == 0 ? exit_code::kOk : exit_code::kConfig;
+  }
+  setup_logging("view", cli.log_level);
+  install_signal_handlers();
+  try {
+    // With DDS Security a view is a monitor: it reads what a monitor reads, under its identity.
+    if (cli.dds.identity.empty()) cli.dds.identity = "monitor";
+    validate(cli.dds);
+    parse_http_address(http, o.http_host, o.http_port);
+    if (!valid_run_name(o.name))
+      throw ConfigError(
+          "(command line)", "--name",
+          "'" + o.name + "' is not allowed: 1 to 64 characters of A-Z a-z 0-9 - _ . :");
+    if (!o.replay_dir.empty() && !std::filesystem::is_directory(o.replay_dir))
+      throw ConfigError("(command line)", "--replay", "'" + o.replay_dir + "' is not a folder");
+    return run_view(cli, o);
+  } catch (const ConfigError& e) {
+    spdlog::error("{}", e.what());
+    return exit_code::kConfig;
+  } catch (const std::exception& e) {
+    spdlog::error("internal error: {}", e.what());
+    return exit_code::kInternal;
+  }
+}

@@ -1,0 +1,570 @@
+// heliflex-view (heliflex/view.hpp): the page is services/view/page.html, compiled in.
+#include "heliflex/view.hpp"
+
+#include <spdlog/spdlog.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include <Eigen/Geometry>
+#include <atomic>
+#include <cctype>
+#include <chrono>
+#include <cmath>
+#include <condition_variable>
+#include <deque>
+#include <fstream>
+#include <map>
+#include <mutex>
+#include <numbers>
+#include <optional>
+#include <sstream>
+#include <thread>
+#include <vector>
+
+#include "heliflex/dds/convert.hpp"
+#include "heliflex/errors.hpp"
+#include "heliflex/scenario.hpp"
+
+// Last: cpp-httplib brings <resolv.h>, whose macro _res breaks Eigen's headers after it.
+#include <httplib.h>
+
+namespace heliflex::dds {
+
+extern const char* const kViewPage;  // view_page.cpp, generated from page.html
+
+namespace {
+
+constexpr double kDeg = 180 / std::numbers::pi;
+constexpr double kKnot = 0.514444;  // m/s
+
+// JSON put into the page's script: '<' (only ever inside a string) as \u003c, so that no text
+// from the domain (a run id, a service's message) can close the script element.
+std::string script_safe(const std::string& json) {
+  std::string out;
+  out.reserve(json.size());
+  for (char c : json) {
+    if (c == '<')
+      out += "\\u003c";
+    else
+      out += c;
+  }
+  return out;
+}
+
+// The newest frame for every client, and the replay's transport controls.
+class FrameStore {
+ public:
+  // A new frame; its plotted values join the history (the last kHistoryS of simulated time)
+  // when it is of a new step. An earlier step (a new run, a replay sought back) restarts it.
+  void publish(const nlohmann::json& f) {
+    {
+      std::lock_guard<std::mutex> lk(mu_);
+      frame_ = f.dump();
+      ++sequence_;
+      if (f.contains("display")) {
+        const long long step = f["step"];
+        const double t = f["t"];
+        if (step < history_step_ || f.value("run_id", "") != history_run_) history_.clear();
+        history_run_ = f.value("run_id", "");
+        if (step != history_step_) {
+          const auto& d = f["display"];
+          const double power = f.contains("rotor") ? f["rotor"]["power_kw"].get<double>() : 0.0;
+          history_.push_back({t, d["p_deg_s"].get<double>(), d["q_deg_s"].get<double>(),
+                              d["r_deg_s"].get<double>(), d["roll_deg"].get<double>(),
+                              d["pitch_deg"].get<double>(), power});
+          history_step_ = step;
+          while (!history_.empty() && history_.front()[0] < t - kHistoryS) history_.pop_front();
+        }
+      }
+    }
+    cv_.notify_all();
+  }
+  // The history as JSON columns {t, p, q, r, roll, pitch, power}, as the page keeps it.
+  std::string history() const {
+    std::lock_guard<std::mutex> lk(mu_);
+    nlohmann::json h;
+    const char* names[] = {"t", "p", "q", "r", "roll", "pitch", "power"};
+    for (std::size_t i = 0; i < 7; ++i) {
+      nlohmann::json col = nlohmann::json::array();
+      for (const auto& point : history_) col.push_back(point[i]);
+      h[names[i]] = col;
+    }
+    return h.dump();
+  }
+  std::string latest() const {
+    std::lock_guard<std::mutex> lk(mu_);
+    return frame_;
+  }
+  // Waits (at most `timeout`) for a frame newer than `seen`; false on timeout or when stopping.
+  bool next(unsigned long long& seen, std::string& out, std::chrono::milliseconds timeout) {
+    std::unique_lock<std::mutex> lk(mu_);
+    if (!cv_.wait_for(lk, timeout, [&] { return stopping_ || sequence_ != seen; })) return false;
+    if (stopping_) return false;
+    seen = sequence_;
+    out = frame_;
+    return true;
+  }
+  void stop() {
+    {
+      std::lock_guard<std::mutex> lk(mu_);
+      stopping_ = true;
+    }
+    cv_.notify_all();
+  }
+  std::atomic<bool> playing{true};
+  std::atomic<double> speed{1.0};
+  std::atomic<long long> seek_step{-1};
+
+ private:
+  mutable std::mutex mu_;
+  std::condition_variable cv_;
+  std::string frame_ = "{}";
+  unsigned long long sequence_ = 0;
+  static constexpr double kHistoryS = 20;  // s, as the page's plots
+  std::deque<std::array<double, 7>> history_;
+  long long history_step_ = -1;
+  std::string history_run_;
+  bool stopping_ = false;
+};
+
+// The HTTP side: GET / (the page), /state (the newest frame as JSON), /events (server-sent
+// events, one frame per message), /control?play=0|1&speed=X&seek=STEP (replay only).
+class HttpServer {
+ public:
+  HttpServer(FrameStore& store, bool replay) : store_(store) {
+    // SO_REUSEADDR only: cpp-httplib's default also sets SO_REUSEPORT, with which a second
+    // view on a taken port would bind too and share it silently.
+    server_.set_socket_options([](int sock) {
+      const int yes = 1;
+      setsockopt(sock, SOL_SOCKET, SO_REUSEADDR, &yes, sizeof(yes));
+    });
+    // The page comes with the newest frame in it, drawn before the page has loaded; the
+    // events then keep it current.
+    server_.Get("/", [this](const httplib::Request&, httplib::Response& res) {
+      std::string page(kViewPage);
+      for (const auto& [mark, json] :
+           {std::pair<std::string, std::string>{"/*FRAME*/null", store_.latest()},
+            {"/*HISTORY*/null", store_.history()}})
+        if (const auto at = page.find(mark); at != std::string::npos)
+          page.replace(at, mark.size(), script_safe(json));
+      res.set_header("Cache-Control", "no-store");
+      res.set_content(page, "text/html; charset=utf-8");
+    });
+    server_.Get("/state", [this](const httplib::Request&, httplib::Response& res) {
+      res.set_header("Cache-Control", "no-store");
+      res.set_content(store_.latest(), "application/json");
+    });
+    server_.Get("/events", [this](const httplib::Request&, httplib::Response& res) {
+      res.set_header("Cache-Control", "no-store");
+      auto seen = std::make_shared<unsigned long long>(0);
+      res.set_chunked_content_provider(
+          "text/event-stream", [this, seen](std::size_t, httplib::DataSink& sink) {
+            std::string frame;
+            if (store_.next(*seen, frame, std::chrono::milliseconds(1000))) {
+              const std::string msg = "data: " + frame + "\n\n";
+              return sink.write(msg.data(), msg.size());
+            }
+            const std::string keepalive = ": keep-alive\n\n";
+            return !stopped_ && sink.write(keepalive.data(), keepalive.size());
+          });
+    });
+    server_.Get("/control", [this, replay](const httplib::Request& req, httplib::Response& res) {
+      if (!replay) {
+        res.status = 403;
+        res.set_content("a live view is read-only: /control is for --replay", "text/plain");
+        return;
+      }
+      try {
+        if (req.has_param("play")) store_.playing = req.get_param_value("play") != "0";
+        if (req.has_param("speed")) {
+          const double s = std::stod(req.get_param_value("speed"));
+          if (!(s >= 0.01 && s <= 100)) throw std::invalid_argument("speed");
+          store_.speed = s;
+        }
+        if (req.has_param("seek")) store_.seek_step = std::stoll(req.get_param_value("seek"));
+      } catch (const std::exception&) {
+        res.status = 400;
+        res.set_content("play=0|1, speed in [0.01, 100], seek=STEP", "text/plain");
+        return;
+      }
+      res.set_content("ok", "text/plain");
+    });
+  }
+  // Binds (ConfigError naming --http if it cannot) and serves on a thread.
+  void start(const std::string& host, int port) {
+    if (!server_.bind_to_port(host, port))
+      throw ConfigError("(command line)", "--http",
+                        host + ":" + std::to_string(port) +
+                            " cannot be listened on (taken, or not an address of this host)");
+    thread_ = std::thread([this] { server_.listen_after_bind(); });
+    spdlog::info("live view on http://{}:{}/", host, port);
+  }
+  void stop() {
+    stopped_ = true;
+    store_.stop();
+    server_.stop();
+    if (thread_.joinable()) thread_.join();
+  }
+  ~HttpServer() { stop(); }
+
+ private:
+  FrameStore& store_;
+  httplib::Server server_;
+  std::thread thread_;
+  std::atomic<bool> stopped_{false};
+};
+
+double wall_since(SteadyClock::time_point t) {
+  return seconds_since(t);
+}
+
+// ---- live ----------------------------------------------------------------------------------
+
+class LiveView {
+ public:
+  LiveView(const CommonCli& cli, const ViewOptions& o, FrameStore& store)
+      : o_(o),
+        store_(store),
+        node_(observer_options(cli.dds), "heliflex-view"),
+        status_(node_, kObserverService, o.name),
+        peers_(node_),
+        config_r_(node_, topic::kRunConfig, QosClass::kState),
+        summary_r_(node_, topic::kRunSummary, QosClass::kState),
+        // Best effort: a view costs the writers nothing and needs only the newest samples.
+        controls_r_(node_, topic::kControlInputs, QosClass::kData, true),
+        airframe_r_(node_, topic::kAirframeState, QosClass::kData, true),
+        loads_r_(node_, topic::kRotorLoads, QosClass::kData, true) {
+    status_.set_note("live view");
+  }
+
+  int run() {
+    const auto period = std::chrono::duration<double>(1.0 / o_.rate_hz);
+    auto next = SteadyClock::now();
+    while (!g_stop_requested) {
+      next += std::chrono::duration_cast<SteadyClock::duration>(period);
+      std::this_thread::sleep_until(next);
+      if (SteadyClock::now() > next + std::chrono::milliseconds(500)) next = SteadyClock::now();
+      drain();
+      store_.publish(frame());
+    }
+    status_.set_state(heliflex::SERVICE_DONE);
+    return exit_code::kSignal;
+  }
+
+ private:
+  static DdsOptions observer_options(DdsOptions d) {
+    d.lease_s = 2.0;  // as a monitor: the writers drop a stopped view after 2 s
+    return d;
+  }
+
+  void drain() {
+    heliflex::RunConfig c;
+    while (config_r_.take(c)) {
+      if (c.run_id() == run_id_) continue;
+      run_id_ = c.run_id();
+      dt_ = c.dt();
+      n_steps_ = c.n_steps();
+      first_step_ = c.first_step();
+      finished_.clear();
+      airframe_.reset();
+      controls_.reset();
+      loads_.reset();
+      first_seen_.reset();
+      peers_.set_run(run_id_);
+      status_.set_run(run_id_);
+      status_.set_state(heliflex::SERVICE_RUNNING);
+      try {
+        const Scenario s = parse_scenario(c.scenario_yaml(), c.scenario_name());
+        paced_ = s.pacing.mode != PacingMode::kAsFastAsPossible;
+        factor_ = s.pacing.real_time_factor;
+      } catch (const std::exception&) {
+        paced_ = false;
+      }
+      spdlog::info("showing run {}", run_id_);
+    }
+    heliflex::RunSummary sum;
+    while (summary_r_.take(sum))
+      if (sum.run_id() == run_id_) finished_ = sum.status();
+    peers_.poll();
+    take_newest(airframe_r_, airframe_msg_, airframe_);
+    take_newest(controls_r_, controls_msg_, controls_);
+    take_newest(loads_r_, loads_msg_, loads_);
+    if (airframe_ && !first_seen_) first_seen_ = {SteadyClock::now(), airframe_->t};
+  }
+
+  template <class R, class M, class S>
+  void take_newest(R& reader, M& msg, std::optional<S>& newest) {
+    S s;
+    while (reader.take(msg)) {
+      if (msg.run_id() != run_id_) continue;
+      from_idl(msg, s);
+      if (!newest || s.step > newest->step) newest = s;
+    }
+  }
+
+  nlohmann::json frame() const {
+    nlohmann::json f = view_frame(airframe_ ? &*airframe_ : nullptr,
+                                  controls_ ? &*controls_ : nullptr, loads_ ? &*loads_ : nullptr);
+    f["source"] = "live";
+    f["run_id"] = run_id_;
+    f["dt"] = dt_;
+    f["n_steps"] = n_steps_;
+    f["first_step"] = first_step_;
+    f["status"] = run_id_.empty() ? "waiting for a run" : finished_.empty() ? "running" : finished_;
+    // Real-time margin of a paced run: simulated time ahead (+) or behind (-) of the wall
+    // clock since this view saw the run's first state (the view's own estimate).
+    if (paced_ && first_seen_ && airframe_ && finished_.empty())
+      f["real_time_margin_s"] =
+          (airframe_->t - first_seen_->second) / factor_ - wall_since(first_seen_->first);
+    nlohmann::json services = nlohmann::json::array();
+    for (const auto& [name, p] : peers_.peers()) {
+      if (p.run_id != run_id_) continue;
+      services.push_back({{"name", name},
+                          {"state", state_name(p.state)},
+                          {"step", p.step},
+                          {"message", p.message},
+                          {"alive", p.alive(1.0)}});
+    }
+    f["services"] = services;
+    return f;
+  }
+
+  ViewOptions o_;
+  FrameStore& store_;
+  Node node_;
+  StatusPublisher status_;
+  PeerTracker peers_;
+  Reader<heliflex::RunConfig, heliflex::RunConfigPubSubType> config_r_;
+  Reader<heliflex::RunSummary, heliflex::RunSummaryPubSubType> summary_r_;
+  Reader<heliflex::ControlInputs, heliflex::ControlInputsPubSubType> controls_r_;
+  Reader<heliflex::AirframeState, heliflex::AirframeStatePubSubType> airframe_r_;
+  Reader<heliflex::RotorLoads, heliflex::RotorLoadsPubSubType> loads_r_;
+  heliflex::ControlInputs controls_msg_;
+  heliflex::AirframeState airframe_msg_;
+  heliflex::RotorLoads loads_msg_;
+  std::optional<AirframeSample> airframe_;
+  std::optional<ControlSample> controls_;
+  std::optional<RotorLoadsSample> loads_;
+  std::optional<std::pair<SteadyClock::time_point, double>> first_seen_;
+  std::string run_id_, finished_;
+  double dt_ = 0, factor_ = 1;
+  long long n_steps_ = 0, first_step_ = 0;
+  bool paced_ = false;
+};
+
+// ---- replay --------------------------------------------------------------------------------
+
+// A CSV recording: the header's names without their units ("u[m/s]" -> "u"), rows of numbers.
+struct Table {
+  std::map<std::string, std::size_t> column;
+  std::vector<std::vector<double>> rows;
+  double at(std::size_t row, const char* name) const { return rows[row][column.at(name)]; }
+};
+
+Table read_table(const std::string& path) {
+  std::ifstream in(path);
+  if (!in)
+    throw ConfigError(path, "(file)",
+                      "cannot be read (the run folder's CSV recording; "
+                      "an HDF5 one converts with heliflex-report --to-csv)");
+  Table t;
+  std::string line;
+  std::getline(in, line);
+  std::stringstream header(line);
+  std::string name;
+  for (std::size_t i = 0; std::getline(header, name, ','); ++i)
+    t.column[name.substr(0, name.find('['))] = i;
+  while (std::getline(in, line)) {
+    if (line.empty()) continue;
+    std::vector<double> row;
+    std::stringstream cells(line);
+    std::string cell;
+    while (std::getline(cells, cell, ',')) {
+      char* end = nullptr;
+      row.push_back(std::strtod(cell.c_str(), &end));
+      if (end == cell.c_str())
+        throw ConfigError(path, "row " + std::to_string(t.rows.size() + 2),
+                          "'" + cell + "' is not a number");
+    }
+    if (row.size() != t.column.size())
+      throw ConfigError(path, "row " + std::to_string(t.rows.size() + 2),
+                        std::to_string(row.size()) + " values, the header has " +
+                            std::to_string(t.column.size()));
+    t.rows.push_back(std::move(row));
+  }
+  return t;
+}
+
+AirframeSample airframe_row(const Table& t, std::size_t i) {
+  AirframeSample a;
+  a.step = static_cast<std::int64_t>(t.at(i, "step"));
+  a.t = t.at(i, "t");
+  a.position = {t.at(i, "x_earth"), t.at(i, "y_earth"), t.at(i, "z_earth")};
+  a.velocity = {t.at(i, "u"), t.at(i, "v"), t.at(i, "w")};
+  a.rates = {t.at(i, "p"), t.at(i, "q"), t.at(i, "r")};
+  a.quaternion = {t.at(i, "q_w"), t.at(i, "q_x"), t.at(i, "q_y"), t.at(i, "q_z")};
+  a.euler = {t.at(i, "phi"), t.at(i, "theta"), t.at(i, "psi")};
+  a.velocity_dot = {t.at(i, "u_dot"), t.at(i, "v_dot"), t.at(i, "w_dot")};
+  a.rates_dot = {t.at(i, "p_dot"), t.at(i, "q_dot"), t.at(i, "r_dot")};
+  return a;
+}
+ControlSample controls_row(const Table& t, std::size_t i) {
+  ControlSample c;
+  c.step = static_cast<std::int64_t>(t.at(i, "step"));
+  c.t = t.at(i, "t");
+  c.theta0 = t.at(i, "theta0");
+  c.theta1s = t.at(i, "theta1s");
+  c.theta1c = t.at(i, "theta1c");
+  c.theta0tr = t.at(i, "theta0tr");
+  return c;
+}
+RotorLoadsSample loads_row(const Table& t, std::size_t i) {
+  RotorLoadsSample l;
+  l.step = static_cast<std::int64_t>(t.at(i, "step"));
+  l.t = t.at(i, "t");
+  l.thrust = t.at(i, "thrust");
+  l.torque = t.at(i, "torque");
+  l.power = t.at(i, "power");
+  return l;
+}
+
+// The newest row of `t` whose step is at most `step` (rows in step order), or none.
+std::optional<std::size_t> row_at(const Table& t, long long step) {
+  std::size_t lo = 0, hi = t.rows.size();
+  while (lo < hi) {
+    const std::size_t mid = (lo + hi) / 2;
+    if (t.at(mid, "step") <= static_cast<double>(step))
+      lo = mid + 1;
+    else
+      hi = mid;
+  }
+  if (lo == 0) return std::nullopt;
+  return lo - 1;
+}
+
+int replay(const ViewOptions& o, FrameStore& store) {
+  const std::string dir = o.replay_dir;
+  const Table af = read_table(dir + "/airframe_state.csv");
+  const Table ct = read_table(dir + "/controls.csv");
+  const Table rl = read_table(dir + "/rotor_loads.csv");
+  if (af.rows.size() < 2) throw ConfigError(dir + "/airframe_state.csv", "(rows)", "fewer than 2");
+  for (const char* c : {"step", "t", "u", "p", "phi", "q_w", "z_earth"})
+    if (!af.column.count(c))
+      throw ConfigError(dir + "/airframe_state.csv", c, "column missing (not a Bo 105 recording)");
+  const long long first = static_cast<long long>(af.at(0, "step"));
+  const long long last = static_cast<long long>(af.at(af.rows.size() - 1, "step"));
+  const double dt = af.at(1, "t") - af.at(0, "t");
+  store.speed = o.replay_speed;
+  spdlog::info("replaying {}: steps {}..{}, {:.1f} s", dir, first, last,
+               af.at(af.rows.size() - 1, "t") - af.at(0, "t"));
+  double step_f = static_cast<double>(first);
+  const auto period = std::chrono::duration<double>(1.0 / o.rate_hz);
+  auto next = SteadyClock::now();
+  while (!g_stop_requested) {
+    next += std::chrono::duration_cast<SteadyClock::duration>(period);
+    std::this_thread::sleep_until(next);
+    if (SteadyClock::now() > next + std::chrono::milliseconds(500)) next = SteadyClock::now();
+    const long long seek = store.seek_step.exchange(-1);
+    if (seek >= 0) step_f = static_cast<double>(std::clamp(seek, first, last));
+    if (store.playing)
+      step_f = std::min(static_cast<double>(last), step_f + store.speed * period.count() / dt);
+    const auto k = static_cast<long long>(step_f);
+    const auto ia = row_at(af, k), ic = row_at(ct, k), il = row_at(rl, k);
+    const AirframeSample a = airframe_row(af, *ia);
+    std::optional<ControlSample> c;
+    std::optional<RotorLoadsSample> l;
+    if (ic) c = controls_row(ct, *ic);
+    if (il) l = loads_row(rl, *il);
+    nlohmann::json f = view_frame(&a, c ? &*c : nullptr, l ? &*l : nullptr);
+    f["source"] = "replay";
+    f["run_id"] = dir;
+    f["dt"] = dt;
+    f["first_step"] = first;
+    f["n_steps"] = last + 1;
+    f["status"] = k >= last ? "replay finished" : store.playing ? "replaying" : "paused";
+    f["replay"] = {{"playing", store.playing.load()}, {"speed", store.speed.load()}};
+    f["services"] = nlohmann::json::array();
+    store.publish(f);
+  }
+  return exit_code::kSignal;
+}
+
+}  // namespace
+
+std::string default_view_name() {
+  return default_observer_name("view");
+}
+
+void parse_http_address(const std::string& text, std::string& host, int& port) {
+  const auto colon = text.rfind(':');
+  const auto bad = [&](const std::string& why) {
+    return ConfigError("(command line)", "--http", "'" + text + "': " + why);
+  };
+  if (colon == std::string::npos || colon == 0)
+    throw bad("expected ADDR:PORT, e.g. 127.0.0.1:8080");
+  host = text.substr(0, colon);
+  const std::string p = text.substr(colon + 1);
+  char* end = nullptr;
+  const long v = std::strtol(p.c_str(), &end, 10);
+  if (p.empty() || *end != '\0' || v < 1 || v > 65535) throw bad("the port must be 1 to 65535");
+  port = static_cast<int>(v);
+}
+
+nlohmann::json view_frame(const AirframeSample* a, const ControlSample* c,
+                          const RotorLoadsSample* l) {
+  nlohmann::json f;
+  if (a) {
+    const Eigen::Quaterniond q(a->quaternion[0], a->quaternion[1], a->quaternion[2],
+                               a->quaternion[3]);
+    const Eigen::Vector3d v(a->velocity[0], a->velocity[1], a->velocity[2]);
+    const Eigen::Vector3d v_earth = q * v;  // fus -> earth (north, east, down)
+    f["step"] = a->step;
+    f["t"] = a->t;
+    f["airframe"] = {{"step", a->step},      {"t", a->t},           {"x", a->position[0]},
+                     {"y", a->position[1]},  {"z", a->position[2]}, {"u", a->velocity[0]},
+                     {"v", a->velocity[1]},  {"w", a->velocity[2]}, {"p", a->rates[0]},
+                     {"q", a->rates[1]},     {"r", a->rates[2]},    {"phi", a->euler[0]},
+                     {"theta", a->euler[1]}, {"psi", a->euler[2]}};
+    double heading = std::fmod(a->euler[2] * kDeg, 360.0);
+    if (heading < 0) heading += 360.0;
+    // Approximation named: still air, so the airspeed is the speed over the ground.
+    f["display"] = {{"airspeed_kt", v.norm() / kKnot},    {"altitude_m", -a->position[2]},
+                    {"vertical_speed_m_s", -v_earth.z()}, {"heading_deg", heading},
+                    {"roll_deg", a->euler[0] * kDeg},     {"pitch_deg", a->euler[1] * kDeg},
+                    {"p_deg_s", a->rates[0] * kDeg},      {"q_deg_s", a->rates[1] * kDeg},
+                    {"r_deg_s", a->rates[2] * kDeg}};
+  }
+  if (c)
+    f["controls"] = {{"step", c->step},
+                     {"theta0_deg", c->theta0 * kDeg},
+                     {"theta1s_deg", c->theta1s * kDeg},
+                     {"theta1c_deg", c->theta1c * kDeg},
+                     {"theta0tr_deg", c->theta0tr * kDeg}};
+  if (l)
+    f["rotor"] = {{"step", l->step},
+                  {"thrust_n", l->thrust},
+                  {"torque_nm", l->torque},
+                  {"power_kw", l->power / 1000}};
+  return f;
+}
+
+int run_view(const CommonCli& cli, const ViewOptions& o) {
+  FrameStore store;
+  int rc = exit_code::kInternal;
+  {
+    HttpServer http(store, !o.replay_dir.empty());
+    if (!o.replay_dir.empty()) {
+      http.start(o.http_host, o.http_port);
+      rc = replay(o, store);
+    } else {
+      LiveView live(cli, o, store);
+      http.start(o.http_host, o.http_port);
+      rc = live.run();
+    }
+    http.stop();
+    arm_exit_watchdog(rc);
+  }
+  return rc;
+}
+
+}  // namespace heliflex::dds

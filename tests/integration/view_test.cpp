@@ -1,0 +1,254 @@
+// heliflex-view (deploy/README.md "Live view"): the live view follows a run, the page shows the
+// run's values (read from its DOM in headless Chromium), a replay plays a recorded run folder
+// with its controls, and bad options are refused naming the option.
+#include <gtest/gtest.h>
+#include <httplib.h>
+
+#include <csignal>
+#include <nlohmann/json.hpp>
+#include <regex>
+
+#include "run_fixture.hpp"
+
+namespace heliflex::test {
+namespace {
+
+using namespace std::chrono_literals;
+
+class View : public RunFixture {
+ protected:
+  // A Bo 105 run in real time (3 modes, uniform inflow), long enough to be watched.
+  std::string scenario(double duration_s) const {
+    return "system: bo105\naircraft: bo105.yaml\nflight: {speed_kt: 60}\n"
+           "fidelity: {modes_per_dof: 3, elements: 12, modal_damping: 0.05}\n"
+           "run: {dt_s: 0.002, duration_s: " +
+           std::to_string(duration_s) +
+           ", pacing: real_time}\n"
+           "controls: {trim: {theta0_deg: 8, theta1s_deg: -2, theta0tr_deg: 6},\n"
+           "           inputs: [{control: theta1c, shape: doublet, start_s: 0.5, width_s: 1,\n"
+           "                     amplitude_deg: 1}]}\n";
+  }
+  int port() const { return 18000 + domain_; }
+  std::unique_ptr<Process> start_view(std::vector<std::string> extra = {},
+                                      const std::string& log_name = "") {
+    std::vector<std::string> a{"--http", "127.0.0.1:" + std::to_string(port())};
+    a.insert(a.end(), extra.begin(), extra.end());
+    return start("view", a, log_name);
+  }
+  // GET path from the view; null json when it does not answer (yet).
+  nlohmann::json get_json(const std::string& path) const {
+    httplib::Client c("127.0.0.1", port());
+    c.set_connection_timeout(1);
+    c.set_read_timeout(2);
+    const auto res = c.Get(path.c_str());
+    if (!res || res->status != 200) return nullptr;
+    return nlohmann::json::parse(res->body, nullptr, false);
+  }
+  void wait_until_serving() const {
+    for (int i = 0; i < 100 && get_json("/state").is_null(); ++i) std::this_thread::sleep_for(50ms);
+  }
+  // The page after its scripts ran, from headless Chromium; "" without Chromium.
+  std::string page_dom() const {
+    if (!std::filesystem::exists("/usr/bin/chromium")) return "";
+    const auto out = dir_ / "dom.html";
+    std::filesystem::remove(out);
+    Process chromium("/usr/bin/chromium",
+                     {"--headless=new", "--no-sandbox", "--disable-gpu", "--no-first-run",
+                      "--user-data-dir=" + (dir_ / "chromium").string(), "--timeout=3000",
+                      "--dump-dom", "http://127.0.0.1:" + std::to_string(port()) + "/"},
+                     out.string());
+    EXPECT_TRUE(chromium.wait_for(60));
+    return read_file(out);
+  }
+  // data-value of the element with this id in a DOM dump.
+  static std::optional<double> dom_value(const std::string& dom, const std::string& id) {
+    std::smatch m;
+    if (!std::regex_search(dom, m, std::regex("id=\"" + id + "\"[^>]*data-value=\"([^\"]*)\"")))
+      return std::nullopt;
+    return std::stod(m[1]);
+  }
+  // The recorded CSV as rows by step (first column), values by column.
+  static std::map<long long, std::vector<double>> rows(const std::filesystem::path& csv) {
+    std::map<long long, std::vector<double>> r;
+    std::ifstream in(csv);
+    std::string line;
+    std::getline(in, line);
+    while (std::getline(in, line)) {
+      std::vector<double> v;
+      std::stringstream ss(line);
+      std::string cell;
+      while (std::getline(ss, cell, ',')) v.push_back(std::stod(cell));
+      r[static_cast<long long>(v[0])] = v;
+    }
+    return r;
+  }
+};
+
+// Follows a real-time run: the frames' steps grow, each frame's values are the recorded ones of
+// its step (the monitor's CSV, exactly), the page shows them (DOM), and the view is listed as an
+// observer of the run. It survives the run's end and stops on SIGTERM with 130.
+TEST_F(View, LiveViewFollowsTheRunAndThePageShowsIt) {
+  init(216);
+  auto view = start_view({"--rate", "20", "--name", "view-test"});
+  wait_until_serving();
+  ASSERT_FALSE(get_json("/state").is_null()) << log("view");
+  const auto sc = write_scenario("live.yaml", scenario(5.0));
+  FullRun r = start_all(sc, dir_ / "run");
+  std::vector<nlohmann::json> frames;
+  std::string dom;
+  long long dom_step = -1;
+  const auto t0 = std::chrono::steady_clock::now();
+  while (!r.supervisor->wait_for(0.1) && std::chrono::steady_clock::now() - t0 < 60s) {
+    const auto f = get_json("/state");
+    if (!f.is_null() && f.contains("airframe")) frames.push_back(f);
+    if (dom.empty() && frames.size() > 10) dom = page_dom();
+  }
+  expect_all_exit(r, 0);
+  ASSERT_GE(frames.size(), 10u);
+  const auto af = rows(dir_ / "run" / "airframe_state.csv");
+  const auto ct = rows(dir_ / "run" / "controls.csv");
+  const auto rl = rows(dir_ / "run" / "rotor_loads.csv");
+  long long last = -1;
+  int distinct = 0;
+  for (const auto& f : frames) {
+    const long long k = f["airframe"]["step"];
+    EXPECT_GE(k, last);
+    if (k > last) ++distinct;
+    last = k;
+    ASSERT_TRUE(af.count(k)) << k;
+    const auto& row = af.at(k);  // step,t,x,y,z,u,v,w,p,q,r,...,phi,theta,psi
+    EXPECT_EQ(f["airframe"]["u"].get<double>(), row[5]) << k;
+    EXPECT_EQ(f["airframe"]["w"].get<double>(), row[7]) << k;
+    EXPECT_EQ(f["airframe"]["p"].get<double>(), row[8]) << k;
+    EXPECT_EQ(f["airframe"]["phi"].get<double>(), row[15]) << k;
+    EXPECT_EQ(f["display"]["altitude_m"].get<double>(), -row[4]) << k;
+    EXPECT_NEAR(f["display"]["airspeed_kt"].get<double>(),
+                std::sqrt(row[5] * row[5] + row[6] * row[6] + row[7] * row[7]) / 0.514444, 1e-9);
+    const long long kc = f["controls"]["step"];
+    EXPECT_NEAR(f["controls"]["theta1c_deg"].get<double>(), ct.at(kc)[4] * 180 / M_PI, 1e-12);
+    const long long kl = f["rotor"]["step"];
+    EXPECT_EQ(f["rotor"]["thrust_n"].get<double>(), rl.at(kl)[14]);
+    // Running, with the real-time margin; or, polled after the run's summary, its status.
+    if (f["status"] == "running")
+      EXPECT_TRUE(f.contains("real_time_margin_s"));
+    else
+      EXPECT_EQ(f["status"], "ok");
+  }
+  EXPECT_GE(distinct, 10) << "the view did not follow the run";
+  // Server-sent events: frames as they come, in step order.
+  {
+    httplib::Client c("127.0.0.1", port());
+    c.set_read_timeout(3);
+    std::string body;
+    c.Get("/events", [&](const char* data, std::size_t n) {
+      body.append(data, n);
+      return body.find("data: ") == std::string::npos;  // one frame is enough
+    });
+    const auto at = body.find("data: ");
+    ASSERT_NE(at, std::string::npos) << body;
+    const auto end = body.find("\n\n", at);
+    const auto ev = nlohmann::json::parse(body.substr(at + 6, end - at - 6), nullptr, false);
+    ASSERT_TRUE(ev.is_object()) << body;
+    EXPECT_EQ(ev["airframe"]["step"], af.rbegin()->first);  // the run's last state
+  }
+  // After the run the view still serves its end.
+  const auto end = get_json("/state");
+  EXPECT_EQ(end["status"], "ok");
+  // The page: what Chromium rendered at some step is that step's recording.
+  if (dom.empty()) {
+    std::printf("no /usr/bin/chromium: the page's DOM is not checked\n");
+  } else {
+    const auto s = dom_value(dom, "step");
+    ASSERT_TRUE(s) << dom.substr(0, 2000);
+    dom_step = static_cast<long long>(*s);
+    ASSERT_TRUE(af.count(dom_step));
+    const auto& row = af.at(dom_step);
+    EXPECT_NEAR(*dom_value(dom, "altitude"), -row[4], 1e-9);
+    EXPECT_NEAR(*dom_value(dom, "roll"), row[15] * 180 / M_PI, 1e-9);
+    EXPECT_NEAR(*dom_value(dom, "airspeed"),
+                std::sqrt(row[5] * row[5] + row[6] * row[6] + row[7] * row[7]) / 0.514444, 1e-9);
+    EXPECT_NE(dom.find(">running<"), std::string::npos);
+    EXPECT_NE(dom.find(">rotor<"), std::string::npos);  // the services table
+  }
+  // Listed among the run's observers.
+  const auto rep = nlohmann::json::parse(read_file(dir_ / "run" / "report.json"));
+  bool listed = false;
+  for (const auto& o : rep["observers"]) listed = listed || o["name"] == "view-test";
+  EXPECT_TRUE(listed) << rep["observers"];
+  view->signal(SIGTERM);
+  ASSERT_TRUE(view->wait_for(5));
+  EXPECT_EQ(*view->exit_code(), 130);
+}
+
+// --replay RUN_FOLDER: plays the recording at --speed, pauses and seeks through /control, and
+// the page shows the replayed step's values; a live view refuses /control.
+TEST_F(View, ReplayPlaysARecordedRun) {
+  init(217);
+  const auto sc = write_scenario("fast.yaml", scenario(1.0));
+  run_sim(sc, "sim");
+  auto view = start_view({"--replay", (dir_ / "sim").string(), "--speed", "0.5"});
+  wait_until_serving();
+  const auto af = rows(dir_ / "sim" / "airframe_state.csv");
+  std::this_thread::sleep_for(600ms);
+  const auto a = get_json("/state");
+  ASSERT_FALSE(a.is_null()) << log("view");
+  EXPECT_EQ(a["source"], "replay");
+  const long long ka = a["step"];
+  EXPECT_GT(ka, 50);  // about 0.6 s x 0.5 / 2 ms = 150 steps
+  EXPECT_LT(ka, 300);
+  EXPECT_EQ(a["airframe"]["u"].get<double>(), af.at(ka)[5]);
+  httplib::Client c("127.0.0.1", port());
+  ASSERT_TRUE(c.Get("/control?play=0"));
+  ASSERT_TRUE(c.Get("/control?seek=400"));
+  std::this_thread::sleep_for(300ms);
+  const auto b = get_json("/state");
+  EXPECT_EQ(b["step"], 400);
+  EXPECT_EQ(b["status"], "paused");
+  EXPECT_EQ(b["airframe"]["p"].get<double>(), af.at(400)[8]);
+  std::this_thread::sleep_for(300ms);
+  EXPECT_EQ(get_json("/state")["step"], 400);  // paused
+  const auto bad = c.Get("/control?speed=1000");
+  ASSERT_TRUE(bad);
+  EXPECT_EQ(bad->status, 400);
+  const std::string dom = page_dom();
+  if (!dom.empty()) {
+    EXPECT_EQ(dom_value(dom, "step"), 400.0);
+    EXPECT_NEAR(*dom_value(dom, "p"), af.at(400)[8] * 180 / M_PI, 1e-9);
+    EXPECT_NE(dom.find(">paused<"), std::string::npos);
+  }
+  view->signal(SIGTERM);
+  ASSERT_TRUE(view->wait_for(5));
+  EXPECT_EQ(*view->exit_code(), 130);
+}
+
+// Bad options exit 2 naming the option; a live view's /control is refused (read-only).
+TEST_F(View, BadOptionsAreRefusedAndALiveViewIsReadOnly) {
+  init(218);
+  for (const std::vector<std::string>& bad : {std::vector<std::string>{"--http", "127.0.0.1"},
+                                              {"--http", "127.0.0.1:70000"},
+                                              {"--rate", "0"},
+                                              {"--replay", (dir_ / "nowhere").string()},
+                                              {"--name", "a b"}}) {
+    auto p = start("view", bad, "bad");
+    ASSERT_TRUE(p->wait_for(10));
+    EXPECT_EQ(*p->exit_code(), 2) << bad[0] << " " << bad[1];
+    EXPECT_NE(log("bad").find(bad[0]), std::string::npos) << log("bad");
+    std::filesystem::remove(dir_ / "bad.log");
+  }
+  auto view = start_view();
+  wait_until_serving();
+  httplib::Client c("127.0.0.1", port());
+  const auto res = c.Get("/control?play=0");
+  ASSERT_TRUE(res);
+  EXPECT_EQ(res->status, 403);
+  // The port taken: refused naming --http.
+  auto second = start_view({}, "second");
+  ASSERT_TRUE(second->wait_for(10));
+  EXPECT_EQ(*second->exit_code(), 2);
+  EXPECT_NE(log("second").find("--http"), std::string::npos) << log("second");
+  view->signal(SIGTERM);
+  ASSERT_TRUE(view->wait_for(5));
+}
+
+}  // namespace
+}  // namespace heliflex::test
