@@ -10,6 +10,7 @@
 #   cyclone    heliflex-cyclone-reader (Cyclone DDS, reliable, KEEP_LAST 1, takes)
 #   fastdds-never  heliflex-qos-reader (Fast DDS over UDP, reliable, KEEP_ALL, never takes)
 #   cyclone-never  heliflex-cyclone-reader (reliable, KEEP_ALL, never takes)
+#   view       heliflex-view (best effort, 30 frames a second) with a client on its /events
 #
 #   tests/bench/observer_bench.sh [--runs N] [--duration D] [--bin DIR] [--domain D]
 # HELIFLEX_OBSERVER_CONDITIONS="none stopped ..." runs only those conditions.
@@ -28,8 +29,8 @@ while [ $# -gt 0 ]; do
     *) echo "observer_bench.sh: unknown argument '$1' (see the header of $0)" >&2; exit 2 ;;
   esac
 done
-conditions="${HELIFLEX_OBSERVER_CONDITIONS:-none reliable besteffort stopped killed fastdds-never cyclone cyclone-never}"
-[ -x "$bin/heliflex-cyclone-reader" ] || conditions="none reliable besteffort stopped killed fastdds-never"
+conditions="${HELIFLEX_OBSERVER_CONDITIONS:-none reliable besteffort stopped killed fastdds-never cyclone cyclone-never view}"
+[ -x "$bin/heliflex-cyclone-reader" ] || conditions="none reliable besteffort stopped killed fastdds-never view"
 work="$(mktemp -d /tmp/heliflex-observer-bench.XXXXXX)"
 pids=()
 cleanup() {
@@ -64,6 +65,8 @@ one_run() {  # one_run CONDITION OUT -> prints the CTR
     besteffort) "$bin/heliflex-monitor" --domain "$d" --best-effort --out "$out/rec" >"$out/monitor.log" 2>&1 & obs=$! ;;
     cyclone) CYCLONEDDS_URI="file://$work/cyclone.xml" "$bin/heliflex-cyclone-reader" "$d" reliable volatile 1 take $((duration + 10)) >"$out/cyclone.log" 2>&1 & obs=$! ;;
     cyclone-never) CYCLONEDDS_URI="file://$work/cyclone.xml" "$bin/heliflex-cyclone-reader" "$d" reliable volatile 0 never $((duration + 10)) >"$out/cyclone.log" 2>&1 & obs=$! ;;
+    view) "$bin/heliflex-view" --domain "$d" --http "127.0.0.1:$((18000 + d))" >"$out/view.log" 2>&1 & obs=$!
+          (sleep 0.5; curl -s -N --max-time $((duration + 20)) "http://127.0.0.1:$((18000 + d))/events" >/dev/null) & pids+=($!) ;;
     fastdds-never) "$bin/heliflex-qos-reader" --domain "$d" --reliability reliable --history 0 --take false --listen-s $((duration + 10)) >"$out/qos.log" 2>&1 & obs=$! ;;
   esac
   if [ -n "$obs" ]; then pids+=("$obs"); fi
@@ -82,7 +85,7 @@ one_run() {  # one_run CONDITION OUT -> prints the CTR
   fi
   wait "$sup" || true
   for p in "${pids[@]}"; do
-    if [ "$p" = "$obs" ]; then kill -CONT "$p" 2>/dev/null || true; kill -TERM "$p" 2>/dev/null || true; fi
+    if [ "$p" = "$obs" ] || [ "$c" = view ]; then kill -CONT "$p" 2>/dev/null || true; kill -TERM "$p" 2>/dev/null || true; fi
     wait "$p" 2>/dev/null || true
   done
   pids=()
