@@ -233,7 +233,8 @@ class LiveView {
         // Best effort: a view costs the writers nothing and needs only the newest samples.
         controls_r_(node_, topic::kControlInputs, QosClass::kData, true),
         airframe_r_(node_, topic::kAirframeState, QosClass::kData, true),
-        loads_r_(node_, topic::kRotorLoads, QosClass::kData, true) {
+        loads_r_(node_, topic::kRotorLoads, QosClass::kData, true),
+        rotor_state_r_(node_, topic::kRotorState, QosClass::kData, true) {
     status_.set_note("live view");
   }
 
@@ -269,6 +270,7 @@ class LiveView {
       airframe_.reset();
       controls_.reset();
       loads_.reset();
+      rotor_state_.reset();
       first_seen_.reset();
       peers_.set_run(run_id_);
       status_.set_run(run_id_);
@@ -289,6 +291,7 @@ class LiveView {
     take_newest(airframe_r_, airframe_msg_, airframe_);
     take_newest(controls_r_, controls_msg_, controls_);
     take_newest(loads_r_, loads_msg_, loads_);
+    take_newest(rotor_state_r_, rotor_state_msg_, rotor_state_);
     if (airframe_ && !first_seen_) first_seen_ = {SteadyClock::now(), airframe_->t};
   }
 
@@ -303,8 +306,9 @@ class LiveView {
   }
 
   nlohmann::json frame() const {
-    nlohmann::json f = view_frame(airframe_ ? &*airframe_ : nullptr,
-                                  controls_ ? &*controls_ : nullptr, loads_ ? &*loads_ : nullptr);
+    nlohmann::json f =
+        view_frame(airframe_ ? &*airframe_ : nullptr, controls_ ? &*controls_ : nullptr,
+                   loads_ ? &*loads_ : nullptr, rotor_state_ ? &*rotor_state_ : nullptr);
     f["source"] = "live";
     f["run_id"] = run_id_;
     f["dt"] = dt_;
@@ -339,6 +343,9 @@ class LiveView {
   Reader<heliflex::ControlInputs, heliflex::ControlInputsPubSubType> controls_r_;
   Reader<heliflex::AirframeState, heliflex::AirframeStatePubSubType> airframe_r_;
   Reader<heliflex::RotorLoads, heliflex::RotorLoadsPubSubType> loads_r_;
+  Reader<heliflex::RotorState, heliflex::RotorStatePubSubType> rotor_state_r_;
+  heliflex::RotorState rotor_state_msg_;
+  std::optional<RotorStateSample> rotor_state_;
   heliflex::ControlInputs controls_msg_;
   heliflex::AirframeState airframe_msg_;
   heliflex::RotorLoads loads_msg_;
@@ -418,6 +425,15 @@ ControlSample controls_row(const Table& t, std::size_t i) {
   c.theta0tr = t.at(i, "theta0tr");
   return c;
 }
+RotorStateSample rotor_state_row(const Table& t, std::size_t i) {
+  RotorStateSample r;
+  r.step = static_cast<std::int64_t>(t.at(i, "step"));
+  r.t = t.at(i, "t");
+  r.azimuth = t.at(i, "azimuth");
+  const char* names[] = {"beta0", "beta1c", "beta1s", "zeta0", "zeta1c", "zeta1s"};
+  for (std::size_t j = 0; j < 6; ++j) r.multiblade[j] = t.at(i, names[j]);
+  return r;
+}
 RotorLoadsSample loads_row(const Table& t, std::size_t i) {
   RotorLoadsSample l;
   l.step = static_cast<std::int64_t>(t.at(i, "step"));
@@ -447,6 +463,7 @@ int replay(const ViewOptions& o, FrameStore& store) {
   const Table af = read_table(dir + "/airframe_state.csv");
   const Table ct = read_table(dir + "/controls.csv");
   const Table rl = read_table(dir + "/rotor_loads.csv");
+  const Table rs = read_table(dir + "/rotor_state.csv");
   if (af.rows.size() < 2) throw ConfigError(dir + "/airframe_state.csv", "(rows)", "fewer than 2");
   for (const char* c : {"step", "t", "u", "p", "phi", "q_w", "z_earth"})
     if (!af.column.count(c))
@@ -469,13 +486,15 @@ int replay(const ViewOptions& o, FrameStore& store) {
     if (store.playing)
       step_f = std::min(static_cast<double>(last), step_f + store.speed * period.count() / dt);
     const auto k = static_cast<long long>(step_f);
-    const auto ia = row_at(af, k), ic = row_at(ct, k), il = row_at(rl, k);
+    const auto ia = row_at(af, k), ic = row_at(ct, k), il = row_at(rl, k), is = row_at(rs, k);
     const AirframeSample a = airframe_row(af, *ia);
     std::optional<ControlSample> c;
     std::optional<RotorLoadsSample> l;
     if (ic) c = controls_row(ct, *ic);
     if (il) l = loads_row(rl, *il);
-    nlohmann::json f = view_frame(&a, c ? &*c : nullptr, l ? &*l : nullptr);
+    std::optional<RotorStateSample> rot;
+    if (is && rs.column.count("beta0")) rot = rotor_state_row(rs, *is);
+    nlohmann::json f = view_frame(&a, c ? &*c : nullptr, l ? &*l : nullptr, rot ? &*rot : nullptr);
     f["source"] = "replay";
     f["run_id"] = dir;
     f["dt"] = dt;
@@ -511,7 +530,7 @@ void parse_http_address(const std::string& text, std::string& host, int& port) {
 }
 
 nlohmann::json view_frame(const AirframeSample* a, const ControlSample* c,
-                          const RotorLoadsSample* l) {
+                          const RotorLoadsSample* l, const RotorStateSample* r) {
   nlohmann::json f;
   if (a) {
     const Eigen::Quaterniond q(a->quaternion[0], a->quaternion[1], a->quaternion[2],
@@ -540,6 +559,23 @@ nlohmann::json view_frame(const AirframeSample* a, const ControlSample* c,
                      {"theta1s_deg", c->theta1s * kDeg},
                      {"theta1c_deg", c->theta1c * kDeg},
                      {"theta0tr_deg", c->theta0tr * kDeg}};
+  if (r) {
+    // Tip equivalent angles over the azimuth, beta(psi) = beta0 + beta1c cos psi + beta1s sin
+    // psi (and zeta alike): the first harmonics the multiblade coordinates carry, every 10 deg.
+    const auto& m = r->multiblade;
+    nlohmann::json flap = nlohmann::json::array(), lag = nlohmann::json::array();
+    for (int i = 0; i < 36; ++i) {
+      const double psi = i * std::numbers::pi / 18;
+      flap.push_back((m[0] + m[1] * std::cos(psi) + m[2] * std::sin(psi)) * kDeg);
+      lag.push_back((m[3] + m[4] * std::cos(psi) + m[5] * std::sin(psi)) * kDeg);
+    }
+    f["rotor_state"] = {
+        {"step", r->step},           {"azimuth_deg", std::fmod(r->azimuth * kDeg, 360.0)},
+        {"beta0_deg", m[0] * kDeg},  {"beta1c_deg", m[1] * kDeg},
+        {"beta1s_deg", m[2] * kDeg}, {"zeta0_deg", m[3] * kDeg},
+        {"zeta1c_deg", m[4] * kDeg}, {"zeta1s_deg", m[5] * kDeg},
+        {"tip_flap_deg", flap},      {"tip_lag_deg", lag}};
+  }
   if (l)
     f["rotor"] = {{"step", l->step},
                   {"thrust_n", l->thrust},

@@ -108,6 +108,7 @@ TEST_F(View, LiveViewFollowsTheRunAndThePageShowsIt) {
   const auto af = rows(dir_ / "run" / "airframe_state.csv");
   const auto ct = rows(dir_ / "run" / "controls.csv");
   const auto rl = rows(dir_ / "run" / "rotor_loads.csv");
+  const auto rs = rows(dir_ / "run" / "rotor_state.csv");
   long long last = -1;
   int distinct = 0;
   for (const auto& f : frames) {
@@ -128,6 +129,8 @@ TEST_F(View, LiveViewFollowsTheRunAndThePageShowsIt) {
     EXPECT_NEAR(f["controls"]["theta1c_deg"].get<double>(), ct.at(kc)[4] * 180 / M_PI, 1e-12);
     const long long kl = f["rotor"]["step"];
     EXPECT_EQ(f["rotor"]["thrust_n"].get<double>(), rl.at(kl)[14]);
+    const long long ks = f["rotor_state"]["step"];
+    EXPECT_NEAR(f["rotor_state"]["beta0_deg"].get<double>(), rs.at(ks)[4] * 180 / M_PI, 1e-12);
     // Running, with the real-time margin; or, polled after the run's summary, its status.
     if (f["status"] == "running")
       EXPECT_TRUE(f.contains("real_time_margin_s"));
@@ -205,6 +208,12 @@ TEST_F(View, ReplayPlaysARecordedRun) {
   EXPECT_EQ(b["step"], 400);
   EXPECT_EQ(b["status"], "paused");
   EXPECT_EQ(b["airframe"]["p"].get<double>(), af.at(400)[8]);
+  // The tip flap angle over the azimuth is the first-harmonic sum of the multiblade coordinates.
+  const auto rsr = rows(dir_ / "sim" / "rotor_state.csv").at(400);
+  const auto& flap = b["rotor_state"]["tip_flap_deg"];
+  ASSERT_EQ(flap.size(), 36u);
+  EXPECT_NEAR(flap[9].get<double>(), (rsr[4] + rsr[6]) * 180 / M_PI, 1e-9);   // psi 90 deg
+  EXPECT_NEAR(flap[18].get<double>(), (rsr[4] - rsr[5]) * 180 / M_PI, 1e-9);  // psi 180 deg
   std::this_thread::sleep_for(300ms);
   EXPECT_EQ(get_json("/state")["step"], 400);  // paused
   const auto bad = c.Get("/control?speed=1000");
@@ -214,6 +223,9 @@ TEST_F(View, ReplayPlaysARecordedRun) {
   if (!dom.empty()) {
     EXPECT_EQ(dom_value(dom, "step"), 400.0);
     EXPECT_NEAR(*dom_value(dom, "p"), af.at(400)[8] * 180 / M_PI, 1e-9);
+    const auto rs = rows(dir_ / "sim" / "rotor_state.csv");  // step,t,azimuth,omega,beta0,...
+    EXPECT_NEAR(*dom_value(dom, "beta0"), rs.at(400)[4] * 180 / M_PI, 1e-9);
+    EXPECT_NEAR(*dom_value(dom, "beta1c"), rs.at(400)[5] * 180 / M_PI, 1e-9);
     EXPECT_NE(dom.find(">paused<"), std::string::npos);
   }
   view->signal(SIGTERM);

@@ -26,11 +26,12 @@ std::string default_view_name();
 // "ADDR:PORT" -> host and port; ConfigError naming --http otherwise.
 void parse_http_address(const std::string& text, std::string& host, int& port);
 
-// One frame of the page: the newest airframe state, controls and rotor loads, with the values a
-// flight display shows (airspeed, altitude, vertical speed, heading, attitude and rates in
-// display units). Pure: the live view and the replay build frames with it.
+// One frame of the page: the newest airframe state, controls, rotor loads and rotor state, with
+// the values a flight display shows (airspeed, altitude, vertical speed, heading, attitude and
+// rates in display units) and the blades' tip flap and lag angles over the azimuth from their
+// multiblade coordinates. Pure: the live view and the replay build frames with it.
 nlohmann::json view_frame(const AirframeSample* airframe, const ControlSample* controls,
-                          const RotorLoadsSample* loads);
+                          const RotorLoadsSample* loads, const RotorStateSample* rotor = nullptr);
 
 // Serves until SIGINT/SIGTERM (live) or, for a replay, until stopped; returns the exit code.
 int run_view(const CommonCli& cli, const ViewOptions& options);
