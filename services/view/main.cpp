@@ -36,7 +36,7 @@ int main(int argc, char** argv) {
                  "A-Z a-z 0-9 - _ . :)")
       ->capture_default_str();
   app.add_option("--replay", o.replay_dir,
-                 "a run folder to replay (its CSV recording) instead of a live run");
+                 "a run folder to replay (its CSV or HDF5 recording) instead of a live run");
   app.add_option("--speed", o.replay_speed,
                  "replay: simulated seconds per wall-clock second (the page changes it too)")
       ->capture_default_str()

@@ -12,6 +12,7 @@
 #include <cmath>
 #include <condition_variable>
 #include <deque>
+#include <filesystem>
 #include <fstream>
 #include <map>
 #include <mutex>
@@ -23,6 +24,7 @@
 
 #include "heliflex/dds/convert.hpp"
 #include "heliflex/errors.hpp"
+#include "heliflex/recorder.hpp"
 #include "heliflex/scenario.hpp"
 
 // Last: cpp-httplib brings <resolv.h>, whose macro _res breaks Eigen's headers after it.
@@ -458,8 +460,36 @@ std::optional<std::size_t> row_at(const Table& t, long long step) {
   return lo - 1;
 }
 
+// An HDF5 recording (RUN/recording.h5 and no CSV) is replayed from its CSV conversion
+// (hdf5_to_csv, as heliflex-report --to-csv), in a temporary folder removed at the end.
+class ReplayFolder {
+ public:
+  explicit ReplayFolder(const std::string& run) : dir_(run) {
+    namespace fs = std::filesystem;
+    if (fs::exists(fs::path(run) / "airframe_state.csv") ||
+        !fs::exists(fs::path(run) / "recording.h5"))
+      return;
+    std::string tmpl = (fs::temp_directory_path() / "heliflex-view.XXXXXX").string();
+    if (!mkdtemp(tmpl.data())) throw std::runtime_error("cannot make a temporary folder");
+    temp_ = dir_ = tmpl;
+    hdf5_to_csv((fs::path(run) / "recording.h5").string(), dir_);
+    spdlog::info("replaying the HDF5 recording of {} (converted to CSV in {})", run, dir_);
+  }
+  ~ReplayFolder() {
+    std::error_code ec;
+    if (!temp_.empty()) std::filesystem::remove_all(temp_, ec);
+  }
+  ReplayFolder(const ReplayFolder&) = delete;
+  ReplayFolder& operator=(const ReplayFolder&) = delete;
+  const std::string& dir() const { return dir_; }
+
+ private:
+  std::string dir_, temp_;
+};
+
 int replay(const ViewOptions& o, FrameStore& store) {
-  const std::string dir = o.replay_dir;
+  const ReplayFolder folder(o.replay_dir);
+  const std::string& dir = folder.dir();
   const Table af = read_table(dir + "/airframe_state.csv");
   const Table ct = read_table(dir + "/controls.csv");
   const Table rl = read_table(dir + "/rotor_loads.csv");
@@ -496,7 +526,7 @@ int replay(const ViewOptions& o, FrameStore& store) {
     if (is && rs.column.count("beta0")) rot = rotor_state_row(rs, *is);
     nlohmann::json f = view_frame(&a, c ? &*c : nullptr, l ? &*l : nullptr, rot ? &*rot : nullptr);
     f["source"] = "replay";
-    f["run_id"] = dir;
+    f["run_id"] = o.replay_dir;
     f["dt"] = dt;
     f["first_step"] = first;
     f["n_steps"] = last + 1;

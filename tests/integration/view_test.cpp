@@ -233,6 +233,37 @@ TEST_F(View, ReplayPlaysARecordedRun) {
   EXPECT_EQ(*view->exit_code(), 130);
 }
 
+// An HDF5 recording (heliflex-sim --format hdf5) replays as its CSV twin: the same values.
+TEST_F(View, ReplayReadsAnHdf5Recording) {
+  init(219);
+  const auto sc = write_scenario("fast.yaml", scenario(0.4));
+  run_sim(sc, "csv");
+  Process sim(bin("heliflex-sim"),
+              {"--scenario", sc.string(), "--out", (dir_ / "h5").string(), "--format", "hdf5"},
+              (dir_ / "h5.log").string());
+  ASSERT_TRUE(sim.wait_for(kProcessDeadline));
+  ASSERT_EQ(*sim.exit_code(), 0);
+  ASSERT_FALSE(std::filesystem::exists(dir_ / "h5" / "airframe_state.csv"));
+  auto view = start_view({"--replay", (dir_ / "h5").string()});
+  wait_until_serving();
+  httplib::Client c("127.0.0.1", port());
+  ASSERT_TRUE(c.Get("/control?play=0"));
+  ASSERT_TRUE(c.Get("/control?seek=150"));
+  std::this_thread::sleep_for(300ms);
+  const auto f = get_json("/state");
+  ASSERT_FALSE(f.is_null()) << log("view");
+  EXPECT_EQ(f["step"], 150);
+  const auto af = rows(dir_ / "csv" / "airframe_state.csv");
+  const auto rs = rows(dir_ / "csv" / "rotor_state.csv");
+  EXPECT_EQ(f["airframe"]["u"].get<double>(), af.at(150)[5]);
+  EXPECT_EQ(f["airframe"]["phi"].get<double>(), af.at(150)[15]);
+  EXPECT_NEAR(f["rotor_state"]["beta0_deg"].get<double>(), rs.at(150)[4] * 180 / M_PI, 1e-12);
+  view->signal(SIGTERM);
+  ASSERT_TRUE(view->wait_for(5));
+  EXPECT_EQ(*view->exit_code(), 130);
+  EXPECT_NE(log("view").find("replaying the HDF5 recording"), std::string::npos);
+}
+
 // Bad options exit 2 naming the option; a live view's /control is refused (read-only).
 TEST_F(View, BadOptionsAreRefusedAndALiveViewIsReadOnly) {
   init(218);
