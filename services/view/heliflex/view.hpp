@@ -16,7 +16,7 @@ struct ViewOptions {
   std::string http_host = "127.0.0.1";  // loopback unless told otherwise
   int http_port = 8080;
   double rate_hz = 30;        // frames pushed per second (the run is decimated to it)
-  std::string replay_dir;     // "" : live; else a run folder's CSV recording
+  std::string replay_dir;     // "" : live; else a run folder (CSV, or HDF5 made CSV)
   double replay_speed = 1.0;  // replay: simulated seconds per wall-clock second
 };
 
