@@ -17,6 +17,7 @@
 #include <thread>
 
 #include "heliflex/build_id.hpp"
+#include "heliflex/errors.hpp"
 
 namespace heliflex::dds {
 
@@ -27,6 +28,19 @@ extern "C" void on_signal(int) {
   g_stop_requested.store(true);
 }
 }  // namespace
+
+void require_run_name(const std::string& value, const std::string& option) {
+  if (!valid_run_name(value))
+    throw ConfigError("(command line)", option,
+                      "'" + value + "' is not allowed: 1 to 64 characters of A-Z a-z 0-9 - _ . :");
+}
+
+void add_observer_name_option(CLI::App& app, std::string& name) {
+  app.add_option("--name", name,
+                 "this observer's name in the run's status and report (1 to 64 characters of "
+                 "A-Z a-z 0-9 - _ . :)")
+      ->capture_default_str();
+}
 
 std::string default_observer_name(const std::string& prefix) {
   char host[65] = {0};

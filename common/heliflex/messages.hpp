@@ -4,6 +4,7 @@
 #pragma once
 
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -122,6 +123,13 @@ struct RotorOutput {
   RotorPowerSplit power_split;
 };
 
+// True if every value is finite.
+template <std::size_t N>
+bool all_finite(const std::array<double, N>& a) {
+  for (double x : a)
+    if (!std::isfinite(x)) return false;
+  return true;
+}
 // True if every floating-point field of a step input is finite. A DDS service rejects and
 // counts a received sample that is not; a model that produces one has diverged.
 bool all_finite(const ControlSample& c);

@@ -30,10 +30,7 @@ int main(int argc, char** argv) {
   std::string out_dir;
   double wait_s = 60;
   std::string name = default_monitor_name();
-  app.add_option("--name", name,
-                 "this observer's name in the run's status and report (1 to 64 characters of "
-                 "A-Z a-z 0-9 - _ . :)")
-      ->capture_default_str();
+  add_observer_name_option(app, name);
   app.add_option("--out", out_dir,
                  "run folder (default out/<run-id>; when another monitor records there, "
                  "out/<run-id>/<name>)");
@@ -56,9 +53,7 @@ int main(int argc, char** argv) {
   install_signal_handlers();
   try {
     validate(cli.dds);
-    if (!valid_run_name(name))
-      throw ConfigError("(command line)", "--name",
-                        "'" + name + "' is not allowed: 1 to 64 characters of A-Z a-z 0-9 - _ . :");
+    require_run_name(name, "--name");
     const RecordRates rates = recording.rates();
     const RecordFormat record_format = recording.record_format();
     return run_monitor(cli, {name, out_dir, wait_s, best_effort, rates, record_format});

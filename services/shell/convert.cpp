@@ -4,15 +4,6 @@
 
 namespace heliflex::dds {
 
-namespace {
-template <std::size_t N>
-bool finite(const std::array<double, N>& a) {
-  for (double x : a)
-    if (!std::isfinite(x)) return false;
-  return true;
-}
-}  // namespace
-
 void to_idl(const ControlSample& c, const std::string& run_id, heliflex::ControlInputs& m) {
   m.run_id(run_id);
   m.step(c.step);
@@ -304,14 +295,16 @@ TrimSolution from_idl(const heliflex::TrimResult& m) {
 }
 
 bool all_finite(const heliflex::TrimPoint& m) {
-  return finite(m.controls()) && finite(m.velocity()) && finite(m.rates()) && finite(m.euler());
+  return heliflex::all_finite(m.controls()) && heliflex::all_finite(m.velocity()) &&
+         heliflex::all_finite(m.rates()) && heliflex::all_finite(m.euler());
 }
 
 bool all_finite(const heliflex::TrimEvaluation& m) {
   return std::isfinite(m.power()) && std::isfinite(m.induced_power()) &&
-         std::isfinite(m.profile_power()) && finite(m.force_fus()) && finite(m.moment_fus()) &&
-         finite(m.multiblade()) && finite(m.residual()) && finite(m.acceleration()) &&
-         finite(m.hub_force_o()) && finite(m.hub_moment_o());
+         std::isfinite(m.profile_power()) && heliflex::all_finite(m.force_fus()) &&
+         heliflex::all_finite(m.moment_fus()) && heliflex::all_finite(m.multiblade()) &&
+         heliflex::all_finite(m.residual()) && heliflex::all_finite(m.acceleration()) &&
+         heliflex::all_finite(m.hub_force_o()) && heliflex::all_finite(m.hub_moment_o());
 }
 
 }  // namespace heliflex::dds

@@ -227,10 +227,7 @@ int main(int argc, char** argv) {
   setup_logging("stick", cli.log_level);
   install_signal_handlers();
   try {
-    if (!o.source.empty() && !valid_run_name(o.source))
-      throw ConfigError(
-          "(command line)", "--source",
-          "'" + o.source + "' is not allowed: 1 to 64 characters of A-Z a-z 0-9 - _ . :");
+    if (!o.source.empty()) require_run_name(o.source, "--source");
     if (!o.script.empty() && (o.list || o.calibrate))
       throw ConfigError("(command line)", "--script", "not with --list or --calibrate");
     if (o.list) return list_devices();

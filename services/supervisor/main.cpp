@@ -71,10 +71,7 @@ int main(int argc, char** argv) {
   try {
     validate(cli.dds);
     // The step inputs carry run_id as string<64> (idl/heliflex.idl).
-    if (app.count("--run-id") > 0 && !valid_run_name(run_id))
-      throw ConfigError(
-          "(command line)", "--run-id",
-          "'" + run_id + "' is not allowed: 1 to 64 characters of A-Z a-z 0-9 - _ . :");
+    if (app.count("--run-id") > 0) require_run_name(run_id, "--run-id");
     if (!resume_file.empty()) {
       resume = resume_run(resume_file);  // checks the file; builds the models to read it
       s = resume->input;

@@ -31,10 +31,7 @@ int main(int argc, char** argv) {
   app.add_option("--rate", o.rate_hz, "frames pushed to the page per second")
       ->capture_default_str()
       ->check(CLI::Range(1.0, 120.0));
-  app.add_option("--name", o.name,
-                 "this observer's name in the run's status and report (1 to 64 characters of "
-                 "A-Z a-z 0-9 - _ . :)")
-      ->capture_default_str();
+  add_observer_name_option(app, o.name);
   app.add_option("--replay", o.replay_dir,
                  "a run folder to replay (its CSV or HDF5 recording) instead of a live run");
   app.add_option("--speed", o.replay_speed,
@@ -54,10 +51,7 @@ int main(int argc, char** argv) {
     if (cli.dds.identity.empty()) cli.dds.identity = "monitor";
     validate(cli.dds);
     parse_http_address(http, o.http_host, o.http_port);
-    if (!valid_run_name(o.name))
-      throw ConfigError(
-          "(command line)", "--name",
-          "'" + o.name + "' is not allowed: 1 to 64 characters of A-Z a-z 0-9 - _ . :");
+    require_run_name(o.name, "--name");
     if (!o.replay_dir.empty() && !std::filesystem::is_directory(o.replay_dir))
       throw ConfigError("(command line)", "--replay", "'" + o.replay_dir + "' is not a folder");
     return run_view(cli, o);

@@ -216,10 +216,6 @@ class HttpServer {
   std::atomic<bool> stopped_{false};
 };
 
-double wall_since(SteadyClock::time_point t) {
-  return seconds_since(t);
-}
-
 // ---- live ----------------------------------------------------------------------------------
 
 class LiveView {
@@ -321,7 +317,7 @@ class LiveView {
     // clock since this view saw the run's first state (the view's own estimate).
     if (paced_ && first_seen_ && airframe_ && finished_.empty())
       f["real_time_margin_s"] =
-          (airframe_->t - first_seen_->second) / factor_ - wall_since(first_seen_->first);
+          (airframe_->t - first_seen_->second) / factor_ - seconds_since(first_seen_->first);
     nlohmann::json services = nlohmann::json::array();
     for (const auto& [name, p] : peers_.peers()) {
       if (p.run_id != run_id_) continue;
@@ -383,23 +379,17 @@ Table read_table(const std::string& path) {
   std::string name;
   for (std::size_t i = 0; std::getline(header, name, ','); ++i)
     t.column[name.substr(0, name.find('['))] = i;
+  std::vector<double> row;
   while (std::getline(in, line)) {
     if (line.empty()) continue;
-    std::vector<double> row;
-    std::stringstream cells(line);
-    std::string cell;
-    while (std::getline(cells, cell, ',')) {
-      char* end = nullptr;
-      row.push_back(std::strtod(cell.c_str(), &end));
-      if (end == cell.c_str())
-        throw ConfigError(path, "row " + std::to_string(t.rows.size() + 2),
-                          "'" + cell + "' is not a number");
-    }
+    if (!parse_csv_numbers(line, row))
+      throw ConfigError(path, "row " + std::to_string(t.rows.size() + 2),
+                        "not a line of finite numbers separated by commas");
     if (row.size() != t.column.size())
       throw ConfigError(path, "row " + std::to_string(t.rows.size() + 2),
                         std::to_string(row.size()) + " values, the header has " +
                             std::to_string(t.column.size()));
-    t.rows.push_back(std::move(row));
+    t.rows.push_back(row);
   }
   return t;
 }

@@ -30,6 +30,10 @@ void append_unmatched(std::string& list, const char* what, int matched, int need
 // A run id or observer name: 1 to 64 characters of A-Z a-z 0-9 - _ . : (the step inputs carry
 // run_id as string<64>, idl/heliflex.idl).
 bool valid_run_name(const std::string& name);
+// ConfigError naming the command-line `option` unless valid_run_name(value).
+void require_run_name(const std::string& value, const std::string& option);
+// An observer's --name option (heliflex-monitor, heliflex-view), defaulting to `name`.
+void add_observer_name_option(CLI::App& app, std::string& name);
 
 // An observer's default name: <prefix>-<host>-<pid>, the host cut to 40 characters of the
 // allowed ones (heliflex-monitor: "monitor", heliflex-view: "view").
