@@ -28,6 +28,13 @@ double along(const ControlAxis& a, double x, double lo, double hi) {
   return a.at_min + (a.at_max - a.at_min) * (x - lo) / (hi - lo);
 }
 
+// The position on a travel from lo to hi at which the angle is `angle`; the centre if the
+// travel's ends are equal.
+double position_of(const ControlAxis& a, double angle, double lo, double hi) {
+  if (a.at_max == a.at_min) return 0.5 * (lo + hi);
+  return lo + (hi - lo) * (angle - a.at_min) / (a.at_max - a.at_min);
+}
+
 }  // namespace
 
 ControlTravel load_control_travel(const std::string& aircraft_file) {
@@ -98,6 +105,27 @@ ControlSample blade_angles(const ControlTravel& t, const ControlSample& trim,
     c.theta0tr = along(t.pedals, p.pedals, -1, 1);
   }
   return c;
+}
+
+PilotSample stick_positions(const ControlTravel& t, const ControlSample& trim,
+                            const ControlSample& c) {
+  PilotSample p;
+  if (t.centre_on_trim) {
+    // blade_angles adds (angle at x) - (angle at the centre) to the trim.
+    p.collective =
+        position_of(t.collective, c.theta0 - trim.theta0 + along(t.collective, 0.5, 0, 1), 0, 1);
+    p.longitudinal = position_of(t.longitudinal,
+                                 c.theta1s - trim.theta1s + along(t.longitudinal, 0, -1, 1), -1, 1);
+    p.lateral =
+        position_of(t.lateral, c.theta1c - trim.theta1c + along(t.lateral, 0, -1, 1), -1, 1);
+    p.pedals = position_of(t.pedals, c.theta0tr - trim.theta0tr + along(t.pedals, 0, -1, 1), -1, 1);
+  } else {
+    p.collective = position_of(t.collective, c.theta0, 0, 1);
+    p.longitudinal = position_of(t.longitudinal, c.theta1s, -1, 1);
+    p.lateral = position_of(t.lateral, c.theta1c, -1, 1);
+    p.pedals = position_of(t.pedals, c.theta0tr, -1, 1);
+  }
+  return p;
 }
 
 }  // namespace heliflex

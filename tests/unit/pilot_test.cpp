@@ -80,6 +80,32 @@ TEST(ControlTravel, Bo105CentreIsTheTrimAndTheSignsAreTheRotors) {
   EXPECT_NEAR(blade_angles(tr, trim, quarter).theta1c - trim.theta1c, 1.75 * kDeg, 1e-15);
 }
 
+// stick_positions inverts blade_angles (both centres), and gives the travel's centre at the trim.
+TEST(ControlTravel, StickPositionsInvertBladeAngles) {
+  ControlTravel tr = load_control_travel(kBo105);
+  const ControlSample trim = trim_controls();
+  PilotSample p;
+  p.collective = 0.8;
+  p.longitudinal = -0.3;
+  p.lateral = 0.6;
+  p.pedals = -0.9;
+  for (const bool centre : {true, false}) {
+    tr.centre_on_trim = centre;
+    const PilotSample back = stick_positions(tr, trim, blade_angles(tr, trim, p));
+    EXPECT_NEAR(back.collective, p.collective, 1e-14) << centre;
+    EXPECT_NEAR(back.longitudinal, p.longitudinal, 1e-14) << centre;
+    EXPECT_NEAR(back.lateral, p.lateral, 1e-14) << centre;
+    EXPECT_NEAR(back.pedals, p.pedals, 1e-14) << centre;
+  }
+  tr.centre_on_trim = true;
+  const PilotSample at_trim = stick_positions(tr, trim, trim);
+  EXPECT_NEAR(at_trim.collective, 0.5, 1e-15);
+  EXPECT_NEAR(at_trim.longitudinal, 0, 1e-15);
+  // A travel with equal ends: its centre.
+  tr.pedals = {5 * kDeg, 5 * kDeg};
+  EXPECT_EQ(stick_positions(tr, trim, trim).pedals, 0);
+}
+
 TEST(ControlTravel, AbsoluteCentreAndBadSectionsAreRefusedByName) {
   const auto d = temp_dir("travel");
   const std::string abs = write(d / "a.yaml", R"(controls:

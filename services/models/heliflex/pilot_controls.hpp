@@ -60,4 +60,10 @@ std::string pilot_sample_problem(const PilotSample& p);
 ControlSample blade_angles(const ControlTravel& travel, const ControlSample& trim,
                            const PilotSample& p);
 
+// The inverse of blade_angles: the stick positions that give the blade angles `c` about `trim`
+// (not checked against the travel: a SCAS increment or a scripted input may lie outside it, and
+// is shown where it is). A travel whose two ends are equal gives its centre.
+PilotSample stick_positions(const ControlTravel& travel, const ControlSample& trim,
+                            const ControlSample& c);
+
 }  // namespace heliflex
