@@ -14,6 +14,9 @@ PACKAGES=(
   libsdl2-dev
   libcpp-httplib-dev chromium
 )
+# npm: heliflex-view's build fetches its plotting library from the npm registry. Any npm will do
+# (a machine's own Node.js often brings one); Debian's package only where there is none.
+command -v npm >/dev/null 2>&1 || PACKAGES+=(npm)
 missing=()
 for p in "${PACKAGES[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -46,14 +46,44 @@ add_executable(heliflex-stick stick/main.cpp)
 target_link_libraries(heliflex-stick PRIVATE heliflex_stick heliflex_shell)
 target_compile_options(heliflex-stick PRIVATE ${HELIFLEX_WARNINGS})
 
-# heliflex-view: the live view (cpp-httplib, Debian libcpp-httplib-dev, through pkg-config). The
-# page is compiled in: page.html becomes a string in view_page.cpp at configure time.
+# heliflex-view: the live view (cpp-httplib, Debian libcpp-httplib-dev, through pkg-config). Its
+# page's plotting library, uPlot, comes from the npm registry at build time (view/web's
+# package.json and package-lock.json, `npm ci`); nothing of it is committed. The page and the
+# library are compiled in (cmake/embed_view_page.cmake writes them into view_page.cpp).
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET GLOBAL cpp-httplib)
-file(READ ${CMAKE_CURRENT_SOURCE_DIR}/view/page.html HELIFLEX_VIEW_PAGE)
-file(WRITE ${CMAKE_BINARY_DIR}/generated/view_page.cpp
-  "// Generated from services/view/page.html by CMake.\nnamespace heliflex::dds {\nextern const char* const kViewPage;\nconst char* const kViewPage = R\"heliflexpage(${HELIFLEX_VIEW_PAGE})heliflexpage\";\n}\n")
-set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/view/page.html)
+find_program(HELIFLEX_NPM npm)
+if(NOT HELIFLEX_NPM)
+  message(FATAL_ERROR "npm not found: heliflex-view fetches its plotting library (uplot) from "
+                      "the npm registry at build time (deploy/setup.sh installs npm)")
+endif()
+set(HELIFLEX_VIEW_WEB ${CMAKE_BINARY_DIR}/view_web)
+set(HELIFLEX_UPLOT ${HELIFLEX_VIEW_WEB}/node_modules/uplot/dist)
+set(HELIFLEX_UPLOT_LICENSE ${HELIFLEX_VIEW_WEB}/node_modules/uplot/LICENSE)
+add_custom_command(
+  OUTPUT ${HELIFLEX_UPLOT}/uPlot.iife.min.js ${HELIFLEX_UPLOT}/uPlot.min.css ${HELIFLEX_UPLOT_LICENSE}
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${HELIFLEX_VIEW_WEB}
+  COMMAND ${CMAKE_COMMAND} -E copy ${CMAKE_CURRENT_SOURCE_DIR}/view/web/package.json
+          ${CMAKE_CURRENT_SOURCE_DIR}/view/web/package-lock.json ${HELIFLEX_VIEW_WEB}
+  COMMAND ${HELIFLEX_NPM} ci --no-audit --no-fund --ignore-scripts --fetch-timeout=60000
+          --fetch-retries=2 --loglevel=error
+  COMMAND ${CMAKE_COMMAND} -E touch ${HELIFLEX_UPLOT}/uPlot.iife.min.js ${HELIFLEX_UPLOT}/uPlot.min.css
+          ${HELIFLEX_UPLOT_LICENSE}
+  WORKING_DIRECTORY ${HELIFLEX_VIEW_WEB}
+  DEPENDS view/web/package.json view/web/package-lock.json
+  COMMENT "npm ci: the view page's plotting library (uplot) from the npm registry"
+  VERBATIM)
+add_custom_command(
+  OUTPUT ${CMAKE_BINARY_DIR}/generated/view_page.cpp
+  COMMAND ${CMAKE_COMMAND} -DOUT=${CMAKE_BINARY_DIR}/generated/view_page.cpp
+          -DPAGE=${CMAKE_CURRENT_SOURCE_DIR}/view/page.html -DJS=${HELIFLEX_UPLOT}/uPlot.iife.min.js
+          -DCSS=${HELIFLEX_UPLOT}/uPlot.min.css
+          -DLICENSE=${HELIFLEX_UPLOT_LICENSE} -P ${PROJECT_SOURCE_DIR}/cmake/embed_view_page.cmake
+  DEPENDS view/page.html ${HELIFLEX_UPLOT}/uPlot.iife.min.js ${HELIFLEX_UPLOT}/uPlot.min.css
+          ${HELIFLEX_UPLOT_LICENSE}
+          ${PROJECT_SOURCE_DIR}/cmake/embed_view_page.cmake
+  COMMENT "heliflex-view: page and plotting library compiled in"
+  VERBATIM)
 add_library(heliflex_view view/view.cpp ${CMAKE_BINARY_DIR}/generated/view_page.cpp)
 target_include_directories(heliflex_view PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/view)
 target_link_libraries(heliflex_view PUBLIC heliflex_shell PRIVATE PkgConfig::HTTPLIB)

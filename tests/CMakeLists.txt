@@ -80,6 +80,7 @@ set_tests_properties(deploy.plot_sh PROPERTIES LABELS integration TIMEOUT 120)
 # Security and input-rejection tests, serial: DDS Security's start-up (handshakes, key
 # exchange) is the part of Fast DDS 2.9.1 that fails under load (README "Security").
 heliflex_process_tests(security_tests integration/security_test.cpp)
+target_link_libraries(security_tests PRIVATE PkgConfig::HTTPLIB)
 gtest_discover_tests(security_tests PROPERTIES LABELS integration TIMEOUT 240
   RUN_SERIAL ON)
 

@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <Eigen/Geometry>
+#include <array>
 #include <atomic>
 #include <cctype>
 #include <chrono>
@@ -14,14 +15,18 @@
 #include <deque>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <mutex>
 #include <numbers>
 #include <optional>
 #include <sstream>
 #include <thread>
+#include <tuple>
 #include <vector>
 
+#include "heliflex/bo105_system.hpp"
+#include "heliflex/control_schedule.hpp"
 #include "heliflex/dds/convert.hpp"
 #include "heliflex/errors.hpp"
 #include "heliflex/recorder.hpp"
@@ -32,7 +37,12 @@
 
 namespace heliflex::dds {
 
-extern const char* const kViewPage;  // view_page.cpp, generated from page.html
+// view_page.cpp (cmake/embed_view_page.cmake): the page, and uPlot's script, style and licence
+// as npm fetched them at build time.
+extern const char* const kViewPage;
+extern const char* const kViewPlotScript;
+extern const char* const kViewPlotStyle;
+extern const char* const kViewPlotLicense;
 
 namespace {
 
@@ -53,6 +63,27 @@ std::string script_safe(const std::string& json) {
   return out;
 }
 
+// The values the page plots over time, as the frame has them (section, key; section "": the
+// frame's own); t first.
+constexpr std::array<std::tuple<const char*, const char*, const char*>, 14> kHistory{{
+    {"t", "", "t"},
+    {"step", "", "step"},
+    {"p", "display", "p_deg_s"},
+    {"q", "display", "q_deg_s"},
+    {"r", "display", "r_deg_s"},
+    {"roll", "display", "roll_deg"},
+    {"pitch", "display", "pitch_deg"},
+    {"thrust", "rotor", "thrust_n"},
+    {"power", "rotor", "power_kw"},
+    {"theta0", "controls", "theta0_deg"},
+    {"theta1s", "controls", "theta1s_deg"},
+    {"theta1c", "controls", "theta1c_deg"},
+    {"theta0tr", "controls", "theta0tr_deg"},
+    {"altitude", "display", "altitude_m"},
+}};
+constexpr std::size_t kEvents = 12;  // the newest service events a frame carries
+constexpr double kHistoryS = 20;     // s of simulated time plotted, as the page's `span`
+
 // The newest frame for every client, and the replay's transport controls.
 class FrameStore {
  public:
@@ -69,11 +100,17 @@ class FrameStore {
         if (step < history_step_ || f.value("run_id", "") != history_run_) history_.clear();
         history_run_ = f.value("run_id", "");
         if (step != history_step_) {
-          const auto& d = f["display"];
-          const double power = f.contains("rotor") ? f["rotor"]["power_kw"].get<double>() : 0.0;
-          history_.push_back({t, d["p_deg_s"].get<double>(), d["q_deg_s"].get<double>(),
-                              d["r_deg_s"].get<double>(), d["roll_deg"].get<double>(),
-                              d["pitch_deg"].get<double>(), power});
+          std::array<double, kHistory.size()> point{};
+          for (std::size_t i = 0; i < kHistory.size(); ++i) {
+            const auto& [name, section, key] = kHistory[i];
+            if (*section == '\0')
+              point[i] = f[key].get<double>();
+            else if (f.contains(section) && f[section].contains(key))
+              point[i] = f[section][key].get<double>();
+            else
+              point[i] = std::numeric_limits<double>::quiet_NaN();  // not seen yet: a gap
+          }
+          history_.push_back(point);
           history_step_ = step;
           while (!history_.empty() && history_.front()[0] < t - kHistoryS) history_.pop_front();
         }
@@ -81,15 +118,15 @@ class FrameStore {
     }
     cv_.notify_all();
   }
-  // The history as JSON columns {t, p, q, r, roll, pitch, power}, as the page keeps it.
+  // The history as JSON columns by kHistory's names, as the page keeps it (gaps as null).
   std::string history() const {
     std::lock_guard<std::mutex> lk(mu_);
     nlohmann::json h;
-    const char* names[] = {"t", "p", "q", "r", "roll", "pitch", "power"};
-    for (std::size_t i = 0; i < 7; ++i) {
+    for (std::size_t i = 0; i < kHistory.size(); ++i) {
       nlohmann::json col = nlohmann::json::array();
-      for (const auto& point : history_) col.push_back(point[i]);
-      h[names[i]] = col;
+      for (const auto& point : history_)
+        col.push_back(std::isfinite(point[i]) ? nlohmann::json(point[i]) : nlohmann::json());
+      h[std::get<0>(kHistory[i])] = col;
     }
     return h.dump();
   }
@@ -122,15 +159,15 @@ class FrameStore {
   std::condition_variable cv_;
   std::string frame_ = "{}";
   unsigned long long sequence_ = 0;
-  static constexpr double kHistoryS = 20;  // s, as the page's plots
-  std::deque<std::array<double, 7>> history_;
+  std::deque<std::array<double, kHistory.size()>> history_;
   long long history_step_ = -1;
   std::string history_run_;
   bool stopping_ = false;
 };
 
-// The HTTP side: GET / (the page), /state (the newest frame as JSON), /events (server-sent
-// events, one frame per message), /control?play=0|1&speed=X&seek=STEP (replay only).
+// The HTTP side: GET / (the page), /state (the newest frame as JSON), /history (the plotted
+// values of the last 20 s), /events (server-sent events, one frame per message),
+// /control?play=0|1&speed=X&seek=STEP (replay only).
 class HttpServer {
  public:
   HttpServer(FrameStore& store, bool replay) : store_(store) {
@@ -151,6 +188,19 @@ class HttpServer {
           page.replace(at, mark.size(), script_safe(json));
       res.set_header("Cache-Control", "no-store");
       res.set_content(page, "text/html; charset=utf-8");
+    });
+    // The plotting library, served from the binary (the page needs no other host).
+    for (const auto& [path, body, type] :
+         {std::tuple{"/lib/uPlot.iife.min.js", kViewPlotScript, "text/javascript"},
+          {"/lib/uPlot.min.css", kViewPlotStyle, "text/css"},
+          {"/lib/uPlot.LICENSE", kViewPlotLicense, "text/plain"}})
+      server_.Get(path, [body, type](const httplib::Request&, httplib::Response& res) {
+        res.set_header("Cache-Control", "max-age=3600");
+        res.set_content(body, type);
+      });
+    server_.Get("/history", [this](const httplib::Request&, httplib::Response& res) {
+      res.set_header("Cache-Control", "no-store");
+      res.set_content(store_.history(), "application/json");
     });
     server_.Get("/state", [this](const httplib::Request&, httplib::Response& res) {
       res.set_header("Cache-Control", "no-store");
@@ -232,7 +282,9 @@ class LiveView {
         controls_r_(node_, topic::kControlInputs, QosClass::kData, true),
         airframe_r_(node_, topic::kAirframeState, QosClass::kData, true),
         loads_r_(node_, topic::kRotorLoads, QosClass::kData, true),
-        rotor_state_r_(node_, topic::kRotorState, QosClass::kData, true) {
+        rotor_state_r_(node_, topic::kRotorState, QosClass::kData, true),
+        trim_r_(node_, topic::kTrimResult, QosClass::kState),
+        pilot_r_(node_, topic::kPilotInput, QosClass::kPilot, true) {
     status_.set_note("live view");
   }
 
@@ -270,6 +322,9 @@ class LiveView {
       loads_.reset();
       rotor_state_.reset();
       first_seen_.reset();
+      pilot_.reset();
+      events_.clear();
+      last_peer_.clear();
       peers_.set_run(run_id_);
       status_.set_run(run_id_);
       status_.set_state(heliflex::SERVICE_RUNNING);
@@ -277,15 +332,38 @@ class LiveView {
         const Scenario s = parse_scenario(c.scenario_yaml(), c.scenario_name());
         paced_ = s.pacing.mode != PacingMode::kAsFastAsPossible;
         factor_ = s.pacing.real_time_factor;
-      } catch (const std::exception&) {
+        reference_ = control_reference(s);
+      } catch (const std::exception& e) {
         paced_ = false;
+        reference_ = ControlReference{};
+        reference_.problem = e.what();
       }
+      if (!reference_.problem.empty())
+        spdlog::info("no stick positions or trim marks: {}", reference_.problem);
       spdlog::info("showing run {}", run_id_);
     }
     heliflex::RunSummary sum;
     while (summary_r_.take(sum))
       if (sum.run_id() == run_id_) finished_ = sum.status();
+    heliflex::TrimResult trim;
+    while (trim_r_.take(trim))
+      if (trim.run_id() == run_id_ && trim.converged() && reference_.trim) {
+        const TrimSolution t = from_idl(trim);
+        reference_.trim->theta0 = t.controls[0];
+        reference_.trim->theta1s = t.controls[1];
+        reference_.trim->theta1c = t.controls[2];
+        reference_.trim->theta0tr = t.controls[3];
+      }
+    // A pilot's input counts while fresh (a stick that stopped is no longer shown as flying).
+    heliflex::PilotInput pilot;
+    while (pilot_r_.take(pilot)) {
+      PilotSample p;
+      from_idl(pilot, p);
+      if (pilot_sample_problem(p).empty()) pilot_ = {SteadyClock::now(), p};
+    }
+    if (pilot_ && seconds_since(pilot_->first) > 1.0) pilot_.reset();
     peers_.poll();
+    note_events();
     take_newest(airframe_r_, airframe_msg_, airframe_);
     take_newest(controls_r_, controls_msg_, controls_);
     take_newest(loads_r_, loads_msg_, loads_);
@@ -303,10 +381,46 @@ class LiveView {
     }
   }
 
+  // The services' state changes (and a service falling silent) as they happen, the newest
+  // kEvents of them, with the run's step at the time.
+  void note_events() {
+    for (const auto& [name, p] : peers_.peers()) {
+      if (p.run_id != run_id_) continue;
+      // Silent: no heartbeat for 1 s from a service that had not finished (one that is done
+      // or failed may leave).
+      const bool finished = p.state == heliflex::SERVICE_DONE || p.state == heliflex::SERVICE_ERROR;
+      const std::string state = p.alive(1.0) || finished ? state_name(p.state) : "SILENT";
+      const std::string key = state + "|" + p.message;
+      auto& last = last_peer_[name];
+      if (last == key) continue;
+      last = key;
+      events_.push_back({{"step", airframe_ ? airframe_->step : -1},
+                         {"service", name},
+                         {"state", state},
+                         {"message", p.message}});
+      if (events_.size() > kEvents) events_.pop_front();
+    }
+    if (!finished_.empty() && last_peer_["run"] != finished_) {
+      last_peer_["run"] = finished_;
+      events_.push_back({{"step", airframe_ ? airframe_->step : -1},
+                         {"service", "run"},
+                         {"state", finished_ == "ok" ? "DONE" : "ERROR"},
+                         {"message", "ended: " + finished_}});
+    }
+  }
+
   nlohmann::json frame() const {
-    nlohmann::json f =
-        view_frame(airframe_ ? &*airframe_ : nullptr, controls_ ? &*controls_ : nullptr,
-                   loads_ ? &*loads_ : nullptr, rotor_state_ ? &*rotor_state_ : nullptr);
+    ViewSamples v;
+    v.airframe = airframe_ ? &*airframe_ : nullptr;
+    v.controls = controls_ ? &*controls_ : nullptr;
+    v.loads = loads_ ? &*loads_ : nullptr;
+    v.rotor = rotor_state_ ? &*rotor_state_ : nullptr;
+    v.pilot = pilot_ ? &pilot_->second : nullptr;
+    v.trim = reference_.trim ? &*reference_.trim : nullptr;
+    v.travel = reference_.travel ? &*reference_.travel : nullptr;
+    nlohmann::json f = view_frame(v);
+    f["events"] = nlohmann::json(std::vector<nlohmann::json>(events_.begin(), events_.end()));
+    if (!reference_.problem.empty()) f["controls_note"] = reference_.problem;
     f["source"] = "live";
     f["run_id"] = run_id_;
     f["dt"] = dt_;
@@ -342,6 +456,12 @@ class LiveView {
   Reader<heliflex::AirframeState, heliflex::AirframeStatePubSubType> airframe_r_;
   Reader<heliflex::RotorLoads, heliflex::RotorLoadsPubSubType> loads_r_;
   Reader<heliflex::RotorState, heliflex::RotorStatePubSubType> rotor_state_r_;
+  Reader<heliflex::TrimResult, heliflex::TrimResultPubSubType> trim_r_;
+  Reader<heliflex::PilotInput, heliflex::PilotInputPubSubType> pilot_r_;
+  std::deque<nlohmann::json> events_;
+  std::map<std::string, std::string> last_peer_;
+  ControlReference reference_;
+  std::optional<std::pair<SteadyClock::time_point, PilotSample>> pilot_;
   heliflex::RotorState rotor_state_msg_;
   std::optional<RotorStateSample> rotor_state_;
   heliflex::ControlInputs controls_msg_;
@@ -477,6 +597,55 @@ class ReplayFolder {
   std::string dir_, temp_;
 };
 
+// The stick's reference of a run folder: its scenario.yaml's (control_reference), with the
+// trim of its trim_result.csv when it converged.
+ControlReference replay_reference(const std::string& dir) {
+  ControlReference ref;
+  const std::string file = dir + "/scenario.yaml";
+  try {
+    ref = control_reference(load_scenario_file(file));
+  } catch (const std::exception& e) {
+    ref.problem = e.what();
+  }
+  if (ref.trim && std::filesystem::exists(dir + "/trim_result.csv")) {
+    const Table t = read_table(dir + "/trim_result.csv");
+    if (!t.rows.empty() && t.column.count("theta0") && t.at(0, "converged") == 1) {
+      ref.trim->theta0 = t.at(0, "theta0");
+      ref.trim->theta1s = t.at(0, "theta1s");
+      ref.trim->theta1c = t.at(0, "theta1c");
+      ref.trim->theta0tr = t.at(0, "theta0tr");
+    }
+  }
+  return ref;
+}
+
+// The recorded services' state changes (service_status.csv, whose messages have no commas):
+// the events of the live view, each at the step its service had reached.
+std::vector<nlohmann::json> replay_events(const std::string& dir) {
+  std::vector<nlohmann::json> events;
+  std::ifstream in(dir + "/service_status.csv");
+  std::string line;
+  std::getline(in, line);
+  std::map<std::string, std::string> last;
+  while (std::getline(in, line)) {
+    std::vector<std::string> cell;
+    std::stringstream ss(line);
+    std::string c;
+    while (cell.size() < 6 && std::getline(ss, c, ',')) cell.push_back(c);
+    std::getline(ss, c);
+    cell.push_back(c);
+    if (cell.size() != 7 || cell[0] == kObserverService) continue;
+    const std::string key = cell[2] + "|" + cell[6];
+    if (last[cell[0]] == key) continue;
+    last[cell[0]] = key;
+    events.push_back({{"step", std::strtoll(cell[3].c_str(), nullptr, 10)},
+                      {"service", cell[0]},
+                      {"state", cell[2]},
+                      {"message", cell[6]}});
+  }
+  return events;
+}
+
 int replay(const ViewOptions& o, FrameStore& store) {
   const ReplayFolder folder(o.replay_dir);
   const std::string& dir = folder.dir();
@@ -491,9 +660,47 @@ int replay(const ViewOptions& o, FrameStore& store) {
   const long long first = static_cast<long long>(af.at(0, "step"));
   const long long last = static_cast<long long>(af.at(af.rows.size() - 1, "step"));
   const double dt = af.at(1, "t") - af.at(0, "t");
+  const ControlReference reference = replay_reference(dir);
+  if (!reference.problem.empty())
+    spdlog::info("no stick positions or trim marks: {}", reference.problem);
+  const std::vector<nlohmann::json> events = replay_events(dir);
   store.speed = o.replay_speed;
   spdlog::info("replaying {}: steps {}..{}, {:.1f} s", dir, first, last,
                af.at(af.rows.size() - 1, "t") - af.at(0, "t"));
+  // The frame of step k (each table's newest row at or before it).
+  const auto frame_at = [&](long long k) {
+    const auto ia = row_at(af, k), ic = row_at(ct, k), il = row_at(rl, k), is = row_at(rs, k);
+    const AirframeSample a = airframe_row(af, *ia);
+    std::optional<ControlSample> c;
+    std::optional<RotorLoadsSample> l;
+    if (ic) c = controls_row(ct, *ic);
+    if (il) l = loads_row(rl, *il);
+    std::optional<RotorStateSample> rot;
+    if (is && rs.column.count("beta0")) rot = rotor_state_row(rs, *is);
+    ViewSamples v;
+    v.airframe = &a;
+    v.controls = c ? &*c : nullptr;
+    v.loads = l ? &*l : nullptr;
+    v.rotor = rot ? &*rot : nullptr;
+    v.trim = reference.trim ? &*reference.trim : nullptr;
+    v.travel = reference.travel ? &*reference.travel : nullptr;
+    nlohmann::json f = view_frame(v);
+    nlohmann::json shown = nlohmann::json::array();
+    for (const auto& e : events)
+      if (e["step"].get<long long>() <= k) shown.push_back(e);
+    while (shown.size() > kEvents) shown.erase(shown.begin());
+    f["events"] = shown;
+    if (!reference.problem.empty()) f["controls_note"] = reference.problem;
+    f["source"] = "replay";
+    f["run_id"] = o.replay_dir;
+    f["dt"] = dt;
+    f["first_step"] = first;
+    f["n_steps"] = last + 1;
+    f["status"] = k >= last ? "replay finished" : store.playing ? "replaying" : "paused";
+    f["replay"] = {{"playing", store.playing.load()}, {"speed", store.speed.load()}};
+    f["services"] = nlohmann::json::array();
+    return f;
+  };
   double step_f = static_cast<double>(first);
   const auto period = std::chrono::duration<double>(1.0 / o.rate_hz);
   auto next = SteadyClock::now();
@@ -506,24 +713,13 @@ int replay(const ViewOptions& o, FrameStore& store) {
     if (store.playing)
       step_f = std::min(static_cast<double>(last), step_f + store.speed * period.count() / dt);
     const auto k = static_cast<long long>(step_f);
-    const auto ia = row_at(af, k), ic = row_at(ct, k), il = row_at(rl, k), is = row_at(rs, k);
-    const AirframeSample a = airframe_row(af, *ia);
-    std::optional<ControlSample> c;
-    std::optional<RotorLoadsSample> l;
-    if (ic) c = controls_row(ct, *ic);
-    if (il) l = loads_row(rl, *il);
-    std::optional<RotorStateSample> rot;
-    if (is && rs.column.count("beta0")) rot = rotor_state_row(rs, *is);
-    nlohmann::json f = view_frame(&a, c ? &*c : nullptr, l ? &*l : nullptr, rot ? &*rot : nullptr);
-    f["source"] = "replay";
-    f["run_id"] = o.replay_dir;
-    f["dt"] = dt;
-    f["first_step"] = first;
-    f["n_steps"] = last + 1;
-    f["status"] = k >= last ? "replay finished" : store.playing ? "replaying" : "paused";
-    f["replay"] = {{"playing", store.playing.load()}, {"speed", store.speed.load()}};
-    f["services"] = nlohmann::json::array();
-    store.publish(f);
+    // Sought: the plots' history is the recording's before the step (at the display rate).
+    if (seek >= 0) {
+      const auto stride = std::max(1LL, std::llround(period.count() / dt));
+      for (long long kk = std::max(first, k - std::llround(kHistoryS / dt)); kk < k; kk += stride)
+        store.publish(frame_at(kk));
+    }
+    store.publish(frame_at(k));
   }
   return exit_code::kSignal;
 }
@@ -549,8 +745,42 @@ void parse_http_address(const std::string& text, std::string& host, int& port) {
   port = static_cast<int>(v);
 }
 
-nlohmann::json view_frame(const AirframeSample* a, const ControlSample* c,
-                          const RotorLoadsSample* l, const RotorStateSample* r) {
+ControlReference control_reference(const Scenario& s) {
+  ControlReference ref;
+  try {
+    const YamlFields top(s.root, s.file, scenario_schema());
+    ControlSchedule sched;
+    if (const auto c = top.optional_child("controls")) sched = parse_control_schedule(*c);
+    ref.trim = sched.trim;
+    ref.travel = load_control_travel(aircraft_file(s));
+  } catch (const std::exception& e) {
+    ref.problem = e.what();
+  }
+  return ref;
+}
+
+namespace {
+
+nlohmann::json blade_angles_deg(const ControlSample& c) {
+  return {{"theta0_deg", c.theta0 * kDeg},
+          {"theta1s_deg", c.theta1s * kDeg},
+          {"theta1c_deg", c.theta1c * kDeg},
+          {"theta0tr_deg", c.theta0tr * kDeg}};
+}
+nlohmann::json stick_json(const PilotSample& p) {
+  return {{"collective", p.collective},
+          {"longitudinal", p.longitudinal},
+          {"lateral", p.lateral},
+          {"pedals", p.pedals}};
+}
+
+}  // namespace
+
+nlohmann::json view_frame(const ViewSamples& s) {
+  const AirframeSample* a = s.airframe;
+  const ControlSample* c = s.controls;
+  const RotorLoadsSample* l = s.loads;
+  const RotorStateSample* r = s.rotor;
   nlohmann::json f;
   if (a) {
     const Eigen::Quaterniond q(a->quaternion[0], a->quaternion[1], a->quaternion[2],
@@ -566,6 +796,7 @@ nlohmann::json view_frame(const AirframeSample* a, const ControlSample* c,
                      {"theta", a->euler[1]}, {"psi", a->euler[2]}};
     double heading = std::fmod(a->euler[2] * kDeg, 360.0);
     if (heading < 0) heading += 360.0;
+    if (heading >= 360.0) heading -= 360.0;  // -1e-17 deg + 360 rounds to 360
     // Approximation named: still air, so the airspeed is the speed over the ground.
     f["display"] = {{"airspeed_kt", v.norm() / kKnot},    {"altitude_m", -a->position[2]},
                     {"vertical_speed_m_s", -v_earth.z()}, {"heading_deg", heading},
@@ -573,12 +804,34 @@ nlohmann::json view_frame(const AirframeSample* a, const ControlSample* c,
                     {"p_deg_s", a->rates[0] * kDeg},      {"q_deg_s", a->rates[1] * kDeg},
                     {"r_deg_s", a->rates[2] * kDeg}};
   }
-  if (c)
-    f["controls"] = {{"step", c->step},
-                     {"theta0_deg", c->theta0 * kDeg},
-                     {"theta1s_deg", c->theta1s * kDeg},
-                     {"theta1c_deg", c->theta1c * kDeg},
-                     {"theta0tr_deg", c->theta0tr * kDeg}};
+  if (c) {
+    f["controls"] = blade_angles_deg(*c);
+    f["controls"]["step"] = c->step;
+  }
+  if (s.trim) f["trim"] = blade_angles_deg(*s.trim);
+  // The stick: a live pilot's own positions; else, with the travel, the positions the blade
+  // angles correspond to (a SCAS increment or a scripted input included). The trim marks: the
+  // trim's positions (the travel's centre when the aircraft's travel is centred on the trim).
+  if (s.pilot) {
+    f["stick"] = stick_json(*s.pilot);
+    f["stick"]["from"] = "pilot";
+  } else if (c && s.trim && s.travel) {
+    f["stick"] = stick_json(stick_positions(*s.travel, *s.trim, *c));
+    f["stick"]["from"] = "blade angles";
+  }
+  if (s.trim && s.travel)
+    f["stick_trim"] = stick_json(stick_positions(*s.travel, *s.trim, *s.trim));
+  // Each blade angle's range over its control's travel (about this trim), for the bars.
+  if (s.travel && s.trim) {
+    PilotSample lo, hi;
+    lo.collective = 0;
+    lo.longitudinal = lo.lateral = lo.pedals = -1;
+    hi.collective = hi.longitudinal = hi.lateral = hi.pedals = 1;
+    const nlohmann::json a = blade_angles_deg(blade_angles(*s.travel, *s.trim, lo));
+    const nlohmann::json b = blade_angles_deg(blade_angles(*s.travel, *s.trim, hi));
+    for (const auto& [key, value] : a.items())
+      f["range_deg"][key] = nlohmann::json::array({value, b[key]});
+  }
   if (r) {
     // Tip equivalent angles over the azimuth, beta(psi) = beta0 + beta1c cos psi + beta1s sin
     // psi (and zeta alike): the first harmonics the multiblade coordinates carry, every 10 deg.

@@ -1,7 +1,12 @@
 // DDS Security and input rejection with real processes (issue: networked deployment).
 // Identities come from deploy/security/make-certs.sh, made afresh for every test.
+#include <httplib.h>
+
 #include <chrono>
+#include <csignal>
 #include <iostream>
+#include <nlohmann/json.hpp>
+#include <set>
 #include <thread>
 
 #include "run_fixture.hpp"
@@ -160,6 +165,51 @@ TEST_F(Secure, OutsidersCannotReadOrInject) {
   expect_all_exit(r, 0, 150.0);
   EXPECT_EQ(report(dir_ / "run")["status"], "ok") << report(dir_ / "run")["error"];
   expect_same_as_sim(sc, "run");
+}
+
+// heliflex-view in a secure run, under its default identity (monitor): it reads the run (frames
+// of its steps, then the run's end), is listed among the run's observers, and the run is that of
+// heliflex-sim (a view writes nothing into it).
+TEST_F(Secure, ViewWatchesUnderTheMonitorIdentity) {
+  init(220);
+  make_certs();
+  const int port = 18000 + domain_;
+  const auto state = [port]() -> nlohmann::json {
+    httplib::Client c("127.0.0.1", port);
+    c.set_connection_timeout(1);
+    c.set_read_timeout(2);
+    const auto res = c.Get("/state");
+    if (!res || res->status != 200) return nullptr;
+    return nlohmann::json::parse(res->body, nullptr, false);
+  };
+  // Started first, 0.75 s before the run's processes (as they start one another).
+  auto view = start("view", {"--http", "127.0.0.1:" + std::to_string(port), "--name", "view-sec"});
+  std::this_thread::sleep_for(750ms);
+  const auto sc = write_scenario("s.yaml", two_mass_scenario(3.0, "real_time"));
+  FullRun r = start_secure(sc, "run");
+  std::set<long long> steps;
+  while (!r.supervisor->wait_for(0.2)) {
+    const auto f = state();
+    if (!f.is_null() && f.contains("airframe"))
+      steps.insert(f["airframe"]["step"].get<long long>());
+  }
+  expect_all_exit(r, 0, 150.0);
+  EXPECT_GE(steps.size(), 5u) << "the view did not follow the secure run: " << log("view");
+  nlohmann::json end;
+  for (int i = 0; i < 50 && (end.is_null() || end["status"] != "ok"); ++i) {
+    end = state();
+    std::this_thread::sleep_for(100ms);
+  }
+  EXPECT_EQ(end["status"], "ok") << end.dump().substr(0, 500);
+  const auto rep = report(dir_ / "run");
+  bool listed = false;
+  for (const auto& o : rep["observers"]) listed = listed || o["name"] == "view-sec";
+  EXPECT_TRUE(listed) << rep["observers"];
+  expect_same_as_sim(sc, "run");
+  EXPECT_EQ(log("view").find("permission"), std::string::npos) << log("view");
+  view->signal(SIGTERM);
+  ASSERT_TRUE(view->wait_for(5));
+  EXPECT_EQ(*view->exit_code(), 130);
 }
 
 // Tampered, expired and foreign-CA certificates are refused before the participant exists,

@@ -60,6 +60,13 @@ class View : public RunFixture {
     EXPECT_TRUE(chromium.wait_for(60));
     return read_file(out);
   }
+  // data-points of a plot (its number of samples) in a DOM dump.
+  static std::optional<int> dom_points(const std::string& dom, const std::string& id) {
+    std::smatch m;
+    if (!std::regex_search(dom, m, std::regex("id=\"" + id + "\"[^>]*data-points=\"([0-9]+)\"")))
+      return std::nullopt;
+    return std::stoi(m[1]);
+  }
   // data-value of the element with this id in a DOM dump.
   static std::optional<double> dom_value(const std::string& dom, const std::string& id) {
     std::smatch m;
@@ -67,6 +74,28 @@ class View : public RunFixture {
       return std::nullopt;
     return std::stod(m[1]);
   }
+  // The trim the controls flew about, deg (theta0, theta1s, theta1c, theta0tr): the run's
+  // trim_result.csv if it trimmed, else the scenario's controls.trim (scenario() above).
+  static std::array<double, 4> trim_deg(const std::filesystem::path& run) {
+    if (std::filesystem::exists(run / "trim_result.csv")) {
+      std::ifstream in(run / "trim_result.csv");
+      std::string line;
+      std::getline(in, line);
+      std::getline(in, line);
+      std::vector<double> v;
+      std::stringstream ss(line);
+      std::string cell;
+      while (std::getline(ss, cell, ',')) v.push_back(std::stod(cell));
+      if (v.size() > 6 && v[0] == 1) return {v[3] * kDeg, v[4] * kDeg, v[5] * kDeg, v[6] * kDeg};
+    }
+    return {8, -2, 0, 6};
+  }
+  // deploy/aircraft/bo105.yaml's control travel, centred on the trim: the lateral stick moves
+  // theta1c from +7 deg (full left, -1) to -7 deg (full right, +1).
+  static double lateral_stick(double theta1c_deg, double trim_theta1c_deg) {
+    return -(theta1c_deg - trim_theta1c_deg) / 7.0;
+  }
+  static constexpr double kDeg = 180 / M_PI;
   // The recorded CSV as rows by step (first column), values by column.
   static std::map<long long, std::vector<double>> rows(const std::filesystem::path& csv) {
     std::map<long long, std::vector<double>> r;
@@ -109,6 +138,7 @@ TEST_F(View, LiveViewFollowsTheRunAndThePageShowsIt) {
   const auto ct = rows(dir_ / "run" / "controls.csv");
   const auto rl = rows(dir_ / "run" / "rotor_loads.csv");
   const auto rs = rows(dir_ / "run" / "rotor_state.csv");
+  const auto trim = trim_deg(dir_ / "run");
   long long last = -1;
   int distinct = 0;
   for (const auto& f : frames) {
@@ -127,6 +157,15 @@ TEST_F(View, LiveViewFollowsTheRunAndThePageShowsIt) {
                 std::sqrt(row[5] * row[5] + row[6] * row[6] + row[7] * row[7]) / 0.514444, 1e-9);
     const long long kc = f["controls"]["step"];
     EXPECT_NEAR(f["controls"]["theta1c_deg"].get<double>(), ct.at(kc)[4] * 180 / M_PI, 1e-12);
+    // The trim marks and the stick the blade angles correspond to (no pilot in this run).
+    ASSERT_TRUE(f.contains("trim") && f.contains("stick")) << f.dump();
+    EXPECT_NEAR(f["trim"]["theta1c_deg"].get<double>(), trim[2], 1e-9);
+    EXPECT_NEAR(f["trim"]["theta0_deg"].get<double>(), trim[0], 1e-9);
+    EXPECT_EQ(f["stick"]["from"], "blade angles");
+    EXPECT_NEAR(f["stick"]["lateral"].get<double>(), lateral_stick(ct.at(kc)[4] * kDeg, trim[2]),
+                1e-12);
+    EXPECT_NEAR(f["stick_trim"]["lateral"].get<double>(), 0, 1e-12);
+    EXPECT_NEAR(f["stick_trim"]["collective"].get<double>(), 0.5, 1e-12);
     const long long kl = f["rotor"]["step"];
     EXPECT_EQ(f["rotor"]["thrust_n"].get<double>(), rl.at(kl)[14]);
     const long long ks = f["rotor_state"]["step"];
@@ -145,7 +184,8 @@ TEST_F(View, LiveViewFollowsTheRunAndThePageShowsIt) {
     std::string body;
     c.Get("/events", [&](const char* data, std::size_t n) {
       body.append(data, n);
-      return body.find("data: ") == std::string::npos;  // one frame is enough
+      const auto at = body.find("data: ");  // one whole frame is enough
+      return at == std::string::npos || body.find("\n\n", at) == std::string::npos;
     });
     const auto at = body.find("data: ");
     ASSERT_NE(at, std::string::npos) << body;
@@ -171,7 +211,14 @@ TEST_F(View, LiveViewFollowsTheRunAndThePageShowsIt) {
     EXPECT_NEAR(*dom_value(dom, "airspeed"),
                 std::sqrt(row[5] * row[5] + row[6] * row[6] + row[7] * row[7]) / 0.514444, 1e-9);
     EXPECT_NE(dom.find(">running<"), std::string::npos);
-    EXPECT_NE(dom.find(">rotor<"), std::string::npos);  // the services table
+    EXPECT_NE(dom.find(">rotor<"), std::string::npos);    // the services table
+    EXPECT_NE(dom.find(">RUNNING<"), std::string::npos);  // the events: the services started
+    EXPECT_NEAR(*dom_value(dom, "trim_theta1c"), trim[2], 1e-9);
+    // The plots (uPlot, from npm) were drawn with the run's history.
+    EXPECT_NE(dom.find("class=\"uplot"), std::string::npos);
+    const auto points = dom_points(dom, "plot_p");
+    ASSERT_TRUE(points) << "no body-rate plot";
+    EXPECT_GT(*points, 5);
   }
   // Listed among the run's observers.
   const auto rep = nlohmann::json::parse(read_file(dir_ / "run" / "report.json"));
@@ -216,6 +263,27 @@ TEST_F(View, ReplayPlaysARecordedRun) {
   EXPECT_NEAR(flap[18].get<double>(), (rsr[4] - rsr[5]) * 180 / M_PI, 1e-9);  // psi 180 deg
   std::this_thread::sleep_for(300ms);
   EXPECT_EQ(get_json("/state")["step"], 400);  // paused
+  // Sought: the plots' history is the recording's 20 s before the step, at the display rate.
+  const auto h = get_json("/history");
+  ASSERT_TRUE(h.is_object());
+  ASSERT_GT(h["t"].size(), 10u) << h.dump();
+  EXPECT_DOUBLE_EQ(h["t"].back().get<double>(), af.at(400)[1]);
+  EXPECT_DOUBLE_EQ(h["t"].front().get<double>(), af.at(0)[1]);  // 0.8 s: all of it from step 0
+  EXPECT_DOUBLE_EQ(h["p"].back().get<double>(), af.at(400)[8] * kDeg);
+  // Stick positions and trim marks from the run folder's scenario.yaml and aircraft file.
+  const auto trim = trim_deg(dir_ / "sim");
+  const auto ct = rows(dir_ / "sim" / "controls.csv");  // step,t,theta0,theta1s,theta1c,...
+  EXPECT_NEAR(b["trim"]["theta1c_deg"].get<double>(), trim[2], 1e-9);
+  EXPECT_NEAR(b["stick"]["lateral"].get<double>(), lateral_stick(ct.at(400)[4] * kDeg, trim[2]),
+              1e-12);
+  // The plotting library is served from the binary, with its licence.
+  const auto lib = c.Get("/lib/uPlot.iife.min.js");
+  ASSERT_TRUE(lib);
+  EXPECT_EQ(lib->status, 200);
+  EXPECT_NE(lib->body.find("uPlot"), std::string::npos);
+  const auto licence = c.Get("/lib/uPlot.LICENSE");
+  ASSERT_TRUE(licence);
+  EXPECT_NE(licence->body.find("MIT"), std::string::npos);
   const auto bad = c.Get("/control?speed=1000");
   ASSERT_TRUE(bad);
   EXPECT_EQ(bad->status, 400);
@@ -227,6 +295,10 @@ TEST_F(View, ReplayPlaysARecordedRun) {
     EXPECT_NEAR(*dom_value(dom, "beta0"), rs.at(400)[4] * 180 / M_PI, 1e-9);
     EXPECT_NEAR(*dom_value(dom, "beta1c"), rs.at(400)[5] * 180 / M_PI, 1e-9);
     EXPECT_NE(dom.find(">paused<"), std::string::npos);
+    EXPECT_NEAR(*dom_value(dom, "stick_lateral"), lateral_stick(ct.at(400)[4] * kDeg, trim[2]),
+                1e-12);
+    EXPECT_NEAR(*dom_value(dom, "trim_theta0"), trim[0], 1e-9);
+    EXPECT_EQ(dom_points(dom, "plot_p"), static_cast<int>(h["t"].size()));
   }
   view->signal(SIGTERM);
   ASSERT_TRUE(view->wait_for(5));
@@ -262,6 +334,40 @@ TEST_F(View, ReplayReadsAnHdf5Recording) {
   ASSERT_TRUE(view->wait_for(5));
   EXPECT_EQ(*view->exit_code(), 130);
   EXPECT_NE(log("view").find("replaying the HDF5 recording"), std::string::npos);
+}
+
+// A live pilot (heliflex-stick's script over PilotInput) is shown as it is while its input is
+// fresh, with or without a run; a second after the stick stops, no stick is shown.
+TEST_F(View, LiveViewShowsThePilotsStick) {
+  init(221);
+  auto view = start_view({"--rate", "20"});
+  wait_until_serving();
+  const auto script = write_scenario("pilot.csv",
+                                     "t_s,collective,longitudinal,lateral,pedals,trim_release,"
+                                     "scas_on\n0,0.7,-0.2,0.4,0.1,0,0\n");
+  auto stick = start("stick", {"--script", script.string(), "--source", "view-test-pilot",
+                               "--duration-s", "3", "--wait-reader-s", "10"});
+  nlohmann::json seen;
+  const auto t0 = std::chrono::steady_clock::now();
+  while (std::chrono::steady_clock::now() - t0 < 10s) {
+    const auto f = get_json("/state");
+    if (!f.is_null() && f.contains("stick")) {
+      seen = f;
+      break;
+    }
+    std::this_thread::sleep_for(50ms);
+  }
+  ASSERT_FALSE(seen.is_null()) << log("view") << log("stick");
+  EXPECT_EQ(seen["stick"]["from"], "pilot");
+  EXPECT_EQ(seen["stick"]["collective"].get<double>(), 0.7);
+  EXPECT_EQ(seen["stick"]["longitudinal"].get<double>(), -0.2);
+  EXPECT_EQ(seen["stick"]["lateral"].get<double>(), 0.4);
+  EXPECT_EQ(seen["stick"]["pedals"].get<double>(), 0.1);
+  ASSERT_TRUE(stick->wait_for(15));
+  std::this_thread::sleep_for(1500ms);
+  EXPECT_FALSE(get_json("/state").contains("stick")) << "a stopped stick is still shown";
+  view->signal(SIGTERM);
+  ASSERT_TRUE(view->wait_for(5));
 }
 
 // Bad options exit 2 naming the option; a live view's /control is refused (read-only).

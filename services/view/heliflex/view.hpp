@@ -4,10 +4,13 @@
 #pragma once
 
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 
 #include "heliflex/dds/service_base.hpp"
 #include "heliflex/messages.hpp"
+#include "heliflex/pilot_controls.hpp"
+#include "heliflex/scenario.hpp"
 
 namespace heliflex::dds {
 
@@ -26,12 +29,35 @@ std::string default_view_name();
 // "ADDR:PORT" -> host and port; ConfigError naming --http otherwise.
 void parse_http_address(const std::string& text, std::string& host, int& port);
 
-// One frame of the page: the newest airframe state, controls, rotor loads and rotor state, with
-// the values a flight display shows (airspeed, altitude, vertical speed, heading, attitude and
-// rates in display units) and the blades' tip flap and lag angles over the azimuth from their
-// multiblade coordinates. Pure: the live view and the replay build frames with it.
-nlohmann::json view_frame(const AirframeSample* airframe, const ControlSample* controls,
-                          const RotorLoadsSample* loads, const RotorStateSample* rotor = nullptr);
+// What a frame is made of: the newest samples of a run, and what the controls panel shows
+// them against. Any of them may be missing (null).
+struct ViewSamples {
+  const AirframeSample* airframe = nullptr;
+  const ControlSample* controls = nullptr;
+  const RotorLoadsSample* loads = nullptr;
+  const RotorStateSample* rotor = nullptr;
+  const PilotSample* pilot = nullptr;     // a live pilot's newest input (a fresh one only)
+  const ControlSample* trim = nullptr;    // the trim the controls fly about (the trim marks)
+  const ControlTravel* travel = nullptr;  // the aircraft's control travel (stick positions)
+};
+
+// The trim the controls fly about and the aircraft's control travel, from a scenario: the
+// scenario's controls.trim (a trimmed run replaces it by its TrimResult) and the `controls`
+// section of its aircraft file, looked up as every service does (aircraft_file). Without them
+// `problem` says why (an aircraft file this host lacks, or one without a controls section).
+struct ControlReference {
+  std::optional<ControlSample> trim;
+  std::optional<ControlTravel> travel;
+  std::string problem;
+};
+ControlReference control_reference(const Scenario& s);
+
+// One frame of the page: the values a flight display shows (airspeed, altitude, vertical speed,
+// heading, attitude and rates in display units), the blade angles with their trim, the stick
+// positions (the pilot's own, or those the blade angles correspond to through the travel) with
+// the trim's, the rotor's loads, and the blades' tip flap and lag angles over the azimuth from
+// their multiblade coordinates. Pure: the live view and the replay build frames with it.
+nlohmann::json view_frame(const ViewSamples& s);
 
 // Serves until SIGINT/SIGTERM (live) or, for a replay, until stopped; returns the exit code.
 int run_view(const CommonCli& cli, const ViewOptions& options);
