@@ -188,11 +188,15 @@ class Monitor {
   // Readers without a writer matched, e.g. "AirframeState reader 0 of 1"; "" when all have one.
   std::string unmatched_readers() const {
     std::string out;
-    append_unmatched(out, "ControlInputs reader", controls_r_.matched(), 1);
-    append_unmatched(out, "AirframeState reader", airframe_r_.matched(), 1);
-    append_unmatched(out, "RotorLoads reader", loads_r_.matched(), 1);
-    append_unmatched(out, "RotorState reader", rotor_state_r_.matched(), 1);
-    append_unmatched(out, "BladeLoads reader", blade_r_.matched(), 1);
+    const auto need = [&out](const char* topic, int matched) {
+      append_unmatched(out, endpoint_label(topic, Side::kReader).c_str(), matched,
+                       required_matches(topic, party::kMonitor, Side::kReader, RunShape{}));
+    };
+    need(topic::kControlInputs, controls_r_.matched());
+    need(topic::kAirframeState, airframe_r_.matched());
+    need(topic::kRotorLoads, loads_r_.matched());
+    need(topic::kRotorState, rotor_state_r_.matched());
+    need(topic::kBladeLoads, blade_r_.matched());
     return out;
   }
 

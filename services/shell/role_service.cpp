@@ -37,6 +37,18 @@ const char* role_name(Role r) {
 
 namespace {
 
+unsigned role_party(Role r) {
+  switch (r) {
+    case Role::kRotor:
+      return party::kRotor;
+    case Role::kAirframe:
+      return party::kAirframe;
+    case Role::kControls:
+      return party::kControls;
+  }
+  return 0;
+}
+
 // Samples of one input topic, indexed by step (the window is at most 64 steps).
 template <class S>
 class StepRing {
@@ -365,62 +377,63 @@ class RoleLoop {
     return false;
   }
 
-  // Endpoints matched fewer remote endpoints than the run needs, e.g. "ControlInputs writer 2 of
-  // 3"; "" when every one is matched.
+  // The conditional edges of the topic table (topology.hpp) that this run has.
+  RunShape run_shape() const {
+    RunShape shape;
+    shape.trim = scenario_.trim_type != "none";
+    shape.model_state = state_w_.has_value();
+    shape.resume = resume_r_.has_value();
+    shape.scas = scenario_.scas;
+    shape.live = pilot_r_.has_value();
+    shape.monitors = config_.monitors_required();
+    return shape;
+  }
+
+  // Endpoints matched fewer remote endpoints than the run needs (required_matches of the topic
+  // table), e.g. "ControlInputs writer 2 of 3"; "" when every one is matched.
   std::string unmatched_endpoints() const {
-    const int m = config_.monitors_required();
-    const bool scas = scenario_.scas;
+    const RunShape shape = run_shape();
+    const unsigned me = role_party(role_);
     std::string out;
-    auto need = [&out](const char* what, int matched, int needed) {
-      append_unmatched(out, what, matched, needed);
+    const auto need = [&](const char* topic, Side side, int matched) {
+      append_unmatched(out, endpoint_label(topic, side).c_str(), matched,
+                       required_matches(topic, me, side, shape));
     };
-    need("StepGrant reader", grant_r_.matched(), 1);
-    if (state_w_) need("ModelState writer", state_w_->matched(), 1);  // the supervisor
-    if (resume_r_) need("ResumeState reader", resume_r_->matched(), 1);
-    if (scenario_.trim_type != "none") {
-      need("TrimResult reader", trim_result_r_->matched(), 1);
-      if (role_ != Role::kControls) need("TrimPoint reader", trim_point_r_->matched(), 1);
-      // The rotor's answers go to the supervisor and the airframe; the airframe's reader also
-      // matches the airframe's own writer.
-      if (role_ == Role::kRotor) need("TrimEvaluation writer", trim_eval_w_->matched(), 2);
-      if (role_ == Role::kAirframe) {
-        need("TrimEvaluation writer", trim_eval_w_->matched(), 1);
-        need("TrimEvaluation reader", trim_eval_r_->matched(), 2);
-      }
-    }
-    // Re-requests: each of rotor and airframe (and the controls with SCAS) writes them and
-    // reads its own, the others read them; the repair twins match their one consumer or two.
-    need("StepInputRequest reader", request_r_->matched(), 2);
-    if (request_w_) need("StepInputRequest writer", request_w_->matched(), 3);
-    switch (role_) {
-      case Role::kControls:
-        need("ControlInputs writer", controls_out_->writer.matched(), 2 + m);
-        need("repair ControlInputs writer", controls_out_->repair.matched(), 2);
-        if (airframe_in_) {
-          need("AirframeState reader", airframe_in_->reader.matched(), 1);
-          need("repair AirframeState reader", airframe_in_->repair.matched(), 1);
-        }
-        break;
-      case Role::kRotor:
-        need("RotorLoads writer", loads_out_->writer.matched(), 1 + m);
-        need("repair RotorLoads writer", loads_out_->repair.matched(), 1);
-        need("RotorState writer", rotor_state_w_->matched(), m);
-        need("BladeLoads writer", blade_w_->matched(), m);
-        need("ControlInputs reader", controls_in_->reader.matched(), 1);
-        need("repair ControlInputs reader", controls_in_->repair.matched(), 1);
-        need("AirframeState reader", airframe_in_->reader.matched(), 1);
-        need("repair AirframeState reader", airframe_in_->repair.matched(), 1);
-        break;
-      case Role::kAirframe:
-        // Rotor, supervisor and monitors read the airframe state; with SCAS the controls too.
-        need("AirframeState writer", airframe_out_->writer.matched(), 2 + m + (scas ? 1 : 0));
-        need("repair AirframeState writer", airframe_out_->repair.matched(), scas ? 2 : 1);
-        need("ControlInputs reader", controls_in_->reader.matched(), 1);
-        need("repair ControlInputs reader", controls_in_->repair.matched(), 1);
-        need("RotorLoads reader", loads_in_->reader.matched(), 1);
-        need("repair RotorLoads reader", loads_in_->repair.matched(), 1);
-        break;
-    }
+    need(topic::kStepGrant, Side::kReader, grant_r_.matched());
+    if (state_w_) need(topic::kModelState, Side::kWriter, state_w_->matched());
+    if (resume_r_) need(topic::kResumeState, Side::kReader, resume_r_->matched());
+    if (trim_result_r_) need(topic::kTrimResult, Side::kReader, trim_result_r_->matched());
+    if (trim_point_r_) need(topic::kTrimPoint, Side::kReader, trim_point_r_->matched());
+    if (trim_eval_w_) need(topic::kTrimEvaluation, Side::kWriter, trim_eval_w_->matched());
+    if (trim_eval_r_) need(topic::kTrimEvaluation, Side::kReader, trim_eval_r_->matched());
+    need(topic::kStepInputRequest, Side::kReader, request_r_->matched());
+    if (request_w_) need(topic::kStepInputRequest, Side::kWriter, request_w_->matched());
+    // A step input and its repair twin (the port's primary endpoint and its repair endpoint).
+    const auto stepped = [&](const char* topic, const char* repair, Side side, int primary,
+                             int repairs) {
+      need(topic, side, primary);
+      need(repair, side, repairs);
+    };
+    if (controls_out_)
+      stepped(topic::kControlInputs, topic::kRepairControlInputs, Side::kWriter,
+              controls_out_->writer.matched(), controls_out_->repair.matched());
+    if (controls_in_)
+      stepped(topic::kControlInputs, topic::kRepairControlInputs, Side::kReader,
+              controls_in_->reader.matched(), controls_in_->repair.matched());
+    if (airframe_out_)
+      stepped(topic::kAirframeState, topic::kRepairAirframeState, Side::kWriter,
+              airframe_out_->writer.matched(), airframe_out_->repair.matched());
+    if (airframe_in_)
+      stepped(topic::kAirframeState, topic::kRepairAirframeState, Side::kReader,
+              airframe_in_->reader.matched(), airframe_in_->repair.matched());
+    if (loads_out_)
+      stepped(topic::kRotorLoads, topic::kRepairRotorLoads, Side::kWriter,
+              loads_out_->writer.matched(), loads_out_->repair.matched());
+    if (loads_in_)
+      stepped(topic::kRotorLoads, topic::kRepairRotorLoads, Side::kReader,
+              loads_in_->reader.matched(), loads_in_->repair.matched());
+    if (rotor_state_w_) need(topic::kRotorState, Side::kWriter, rotor_state_w_->matched());
+    if (blade_w_) need(topic::kBladeLoads, Side::kWriter, blade_w_->matched());
     return out;
   }
 

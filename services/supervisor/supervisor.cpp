@@ -115,6 +115,31 @@ class Supervisor {
   }
 
  private:
+  // The supervisor's endpoints that matched fewer remote endpoints than the topic table
+  // requires for this run (required_matches), e.g. "StepGrant writer 2 of 3"; "" when all did.
+  std::string unmatched_endpoints() const {
+    RunShape shape;
+    shape.trim = s_.trim_type != "none";
+    std::string out;
+    const auto need = [&](const char* topic, Side side, int matched) {
+      append_unmatched(out, endpoint_label(topic, side).c_str(), matched,
+                       required_matches(topic, party::kSupervisor, side, shape));
+    };
+    need(topic::kStepGrant, Side::kWriter, grant_w_.matched());
+    need(topic::kAirframeState, Side::kReader, airframe_r_.matched());
+    need(topic::kTrimPoint, Side::kWriter, trim_point_w_.matched());
+    need(topic::kTrimEvaluation, Side::kReader, trim_eval_r_.matched());
+    need(topic::kTrimResult, Side::kWriter, trim_result_w_.matched());
+    return out;
+  }
+  // The services that take ResumeState (all three), and whether they all matched.
+  static int resume_required() {
+    RunShape shape;
+    shape.resume = true;
+    return required_matches(topic::kResumeState, party::kSupervisor, Side::kWriter, shape);
+  }
+  bool resume_matched() const { return resume_w_->matched() >= resume_required(); }
+
   // Status of services and observers; notes the step at which each observer was first seen
   // (observers are never forgotten, so a new one shows as a longer list).
   void poll_peers() {
@@ -251,24 +276,14 @@ class Supervisor {
           ready < monitors_required_)
         not_ready += fmt::format("{}{} of {} monitors ready (run.require_monitors)",
                                  not_ready.empty() ? "" : ", ", ready, monitors_required_);
-      const bool trims = s_.trim_type != "none";
-      const bool matched =
-          grant_w_.matched() >= 3 && airframe_r_.matched() >= 1 &&
-          (!trims || (trim_point_w_.matched() >= 2 && trim_eval_r_.matched() >= 2 &&
-                      trim_result_w_.matched() >= 3));
-      if (not_ready.empty() && matched) break;
+      // The supervisor's own endpoints, by the topic table (required_matches).
+      const std::string unmatched = unmatched_endpoints();
+      if (not_ready.empty() && unmatched.empty()) break;
       if (seconds_since(start) > s_.deadlines.configure_s) {
         return RunError{
             not_ready.empty() ? "supervisor" : not_ready, -1,
             "not ready within " + std::to_string(s_.deadlines.configure_s) + " s: " +
-                (not_ready.empty() ? fmt::format("supervisor endpoints matched: grant readers {}, "
-                                                 "airframe state writers {}, trim point readers "
-                                                 "{}, trim evaluation writers {}, trim result "
-                                                 "readers {}",
-                                                 grant_w_.matched(), airframe_r_.matched(),
-                                                 trim_point_w_.matched(), trim_eval_r_.matched(),
-                                                 trim_result_w_.matched())
-                                   : not_ready),
+                (not_ready.empty() ? "supervisor endpoints not matched: " + unmatched : not_ready),
             exit_code::kPeerFault};
       }
     }
@@ -388,13 +403,14 @@ class Supervisor {
       trim_result_w_.write(r);
     }
     if (auto e = wait_until(
-            first_step_, false, [&] { return resume_w_->matched() >= 3; },
+            first_step_, false, [&] { return resume_matched(); },
             [&] {
-              return RunError{"supervisor", first_step_,
-                              fmt::format("ResumeState writer matched {} of 3 services within {} "
-                                          "s (deadlines.configure_s)",
-                                          resume_w_->matched(), s_.deadlines.configure_s),
-                              exit_code::kPeerFault};
+              return RunError{
+                  "supervisor", first_step_,
+                  fmt::format("ResumeState writer matched {} of {} services within {} "
+                              "s (deadlines.configure_s)",
+                              resume_w_->matched(), resume_required(), s_.deadlines.configure_s),
+                  exit_code::kPeerFault};
             }))
       return e;
     send_parts(first_step_, resume_->parts);
@@ -482,7 +498,7 @@ class Supervisor {
     if (auto e = restart_wait("no new process joined", [&] {
           const PeerInfo* p = peers_.find(fault.service);
           return p && p->run_id == run_id_ && p->state == heliflex::SERVICE_READY &&
-                 resume_w_->matched() >= 3;
+                 resume_matched();
         }))
       return e;
     send_parts(k, last_parts_->second);

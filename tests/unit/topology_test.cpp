@@ -101,5 +101,65 @@ TEST(Topology, IdlReadmeTableHasEveryTopicWithItsTypeAndQos) {
     EXPECT_TRUE(table.count(topic)) << topic << " is in idl/README.md but not in topology.hpp";
 }
 
+// The matches an endpoint waits for before the run starts follow from the table and the run's
+// shape (docs/DESIGN.md's process table: who reads whom).
+TEST(Topology, RequiredMatchesFollowTheTableAndTheRunsShape) {
+  const RunShape plain;
+  RunShape scas;
+  scas.scas = true;
+  RunShape trim;
+  trim.trim = true;
+  RunShape watched;
+  watched.monitors = 2;
+  const auto w = Side::kWriter;
+  const auto r = Side::kReader;
+  // The step inputs: their consumers, and the monitors the run waits for on data topics only.
+  EXPECT_EQ(required_matches(topic::kControlInputs, party::kControls, w, plain), 2);
+  EXPECT_EQ(required_matches(topic::kControlInputs, party::kControls, w, watched), 4);
+  EXPECT_EQ(required_matches(topic::kRepairControlInputs, party::kControls, w, watched), 2);
+  EXPECT_EQ(required_matches(topic::kAirframeState, party::kAirframe, w, plain), 2);
+  EXPECT_EQ(required_matches(topic::kAirframeState, party::kAirframe, w, scas), 3);
+  EXPECT_EQ(required_matches(topic::kRepairAirframeState, party::kAirframe, w, plain), 1);
+  EXPECT_EQ(required_matches(topic::kRepairAirframeState, party::kAirframe, w, scas), 2);
+  EXPECT_EQ(required_matches(topic::kRotorLoads, party::kRotor, w, watched), 3);
+  EXPECT_EQ(required_matches(topic::kRotorState, party::kRotor, w, plain), 0);
+  EXPECT_EQ(required_matches(topic::kRotorState, party::kRotor, w, watched), 2);
+  EXPECT_EQ(required_matches(topic::kAirframeState, party::kRotor, r, plain), 1);
+  // The controls read the airframe state only with SCAS.
+  EXPECT_EQ(required_matches(topic::kAirframeState, party::kControls, r, plain), 0);
+  EXPECT_EQ(required_matches(topic::kAirframeState, party::kControls, r, scas), 1);
+  // Re-requests: rotor and airframe write them (and the controls with SCAS), all three read.
+  EXPECT_EQ(required_matches(topic::kStepInputRequest, party::kRotor, r, plain), 2);
+  EXPECT_EQ(required_matches(topic::kStepInputRequest, party::kRotor, r, scas), 3);
+  EXPECT_EQ(required_matches(topic::kStepInputRequest, party::kAirframe, w, plain), 3);
+  // The trim's topics only when the run trims; the airframe's reader and writer of the
+  // evaluations match each other as well as the rotor and the supervisor.
+  EXPECT_EQ(required_matches(topic::kTrimEvaluation, party::kRotor, w, plain), 0);
+  EXPECT_EQ(required_matches(topic::kTrimEvaluation, party::kRotor, w, trim), 2);
+  EXPECT_EQ(required_matches(topic::kTrimEvaluation, party::kAirframe, w, trim), 2);
+  EXPECT_EQ(required_matches(topic::kTrimEvaluation, party::kAirframe, r, trim), 2);
+  EXPECT_EQ(required_matches(topic::kTrimEvaluation, party::kSupervisor, r, trim), 2);
+  EXPECT_EQ(required_matches(topic::kTrimPoint, party::kSupervisor, w, trim), 2);
+  EXPECT_EQ(required_matches(topic::kTrimResult, party::kSupervisor, w, trim), 3);
+  EXPECT_EQ(required_matches(topic::kTrimPoint, party::kControls, r, trim), 0);
+  // The supervisor's grants and the checkpoint parts.
+  EXPECT_EQ(required_matches(topic::kStepGrant, party::kSupervisor, w, watched), 3);
+  EXPECT_EQ(required_matches(topic::kStepGrant, party::kRotor, r, plain), 1);
+  RunShape resumed;
+  resumed.resume = resumed.model_state = true;
+  EXPECT_EQ(required_matches(topic::kResumeState, party::kSupervisor, w, resumed), 3);
+  EXPECT_EQ(required_matches(topic::kResumeState, party::kSupervisor, w, plain), 0);
+  EXPECT_EQ(required_matches(topic::kModelState, party::kRotor, w, resumed), 1);
+  // A pilot is never waited for; the monitors' readers wait for the topic's writer.
+  RunShape live;
+  live.live = true;
+  EXPECT_EQ(required_matches(topic::kPilotInput, party::kControls, r, live), 0);
+  EXPECT_EQ(required_matches(topic::kPilotInput, party::kPilot, w, live), 1);
+  EXPECT_EQ(required_matches(topic::kBladeLoads, party::kMonitor, r, plain), 1);
+  static_assert(required_matches(topic::kControlInputs, party::kControls, Side::kWriter, {}) == 2);
+  EXPECT_EQ(endpoint_label(topic::kRepairRotorLoads, w), "repair RotorLoads writer");
+  EXPECT_EQ(endpoint_label(topic::kResumeState, r), "ResumeState reader");
+}
+
 }  // namespace
 }  // namespace heliflex::dds

@@ -1,8 +1,12 @@
 // The public topics (idl/README.md "Topics and QoS"): their names, QoS classes, and who writes
 // and reads each, in one table. deploy/security/make-certs.sh's permissions and the topic table
 // of idl/README.md are checked against it (tests/unit/topology_test.cpp fails when they
-// disagree).
+// disagree), and the processes derive from it the matches each endpoint waits for
+// (required_matches).
 #pragma once
+
+#include <string>
+#include <string_view>
 
 namespace heliflex::dds {
 
@@ -103,5 +107,75 @@ inline constexpr TopicRoute kTopology[] = {
     {topic::kModelState, "ModelState", QosClass::kTrim, party::kServices, party::kSupervisor},
     {topic::kResumeState, "ModelState", QosClass::kTrim, party::kSupervisor, party::kServices},
 };
+
+// What a run's configuration switches on: which of kTopology's conditional edges exist in it.
+struct RunShape {
+  bool trim = false;         // the run trims over DDS (TrimPoint, TrimEvaluation, TrimResult)
+  bool model_state = false;  // the services send ModelState (checkpoints, or a trim's state)
+  bool resume = false;       // the services take ResumeState (a resumed run, restarts)
+  bool scas = false;         // controls.scas: the controls read the airframe state (and its
+                             // repairs) and write re-requests for it
+  bool live = false;         // controls.source live: the controls read PilotInput
+  int monitors = 0;          // RunConfig.monitors_required: readers every data writer waits for
+};
+
+enum class Side { kWriter, kReader };
+
+namespace detail {
+constexpr const TopicRoute* find_route(std::string_view topic) {
+  for (const auto& r : kTopology)
+    if (topic == r.topic) return &r;
+  return nullptr;
+}
+}  // namespace detail
+
+// Whether `party` has its endpoint on `topic` (as writer or reader) in a run of this shape: the
+// table's edges less those a run switches off. The trim's topics exist when the run trims,
+// ModelState when the services send states, ResumeState when they take them; the controls
+// read the airframe state (and write its re-requests) with SCAS and read PilotInput when live.
+constexpr bool takes_part(std::string_view topic, unsigned party, Side side, const RunShape& s) {
+  const TopicRoute* r = detail::find_route(topic);
+  if (!r || !((side == Side::kWriter ? r->writers : r->readers) & party)) return false;
+  if (topic == topic::kTrimPoint || topic == topic::kTrimEvaluation || topic == topic::kTrimResult)
+    return s.trim;
+  if (topic == topic::kModelState) return s.model_state;
+  if (topic == topic::kResumeState) return s.resume;
+  if (party == party::kControls) {
+    if (topic == topic::kAirframeState || topic == topic::kRepairAirframeState) return s.scas;
+    if (topic == topic::kStepInputRequest && side == Side::kWriter) return s.scas;
+    if (topic == topic::kPilotInput) return s.live;
+  }
+  return true;
+}
+
+// How many remote endpoints the endpoint of `party` on `topic` must match before the run may
+// start: one for every other party at the other end that takes part in this run (a party that
+// both writes and reads a topic matches itself too), `monitors` for the monitors on the
+// lockstep data topics (QosClass::kData) and none elsewhere, none for a pilot (it may join
+// later). 0 when `party` has no such endpoint.
+constexpr int required_matches(std::string_view topic, unsigned party, Side side,
+                               const RunShape& s) {
+  if (!takes_part(topic, party, side, s)) return 0;
+  const TopicRoute* r = detail::find_route(topic);
+  const Side other = side == Side::kWriter ? Side::kReader : Side::kWriter;
+  int n = 0;
+  for (const auto& p : party::kAll) {
+    if (p.bit == party::kPilot || !takes_part(topic, p.bit, other, s)) continue;
+    if (p.bit == party::kMonitor)
+      n += r->qos == QosClass::kData ? s.monitors : 0;
+    else
+      n += 1;
+  }
+  return n;
+}
+
+// An endpoint as messages name it: "ControlInputs writer", "repair RotorLoads reader",
+// "ResumeState reader" (the topic's name after heliflex/, its slashes as spaces).
+inline std::string endpoint_label(std::string_view topic, Side side) {
+  std::string label(topic.substr(topic.find('/') + 1));
+  for (char& c : label)
+    if (c == '/') c = ' ';
+  return label + (side == Side::kWriter ? " writer" : " reader");
+}
 
 }  // namespace heliflex::dds
