@@ -24,6 +24,7 @@
 #include <set>
 #include <stdexcept>
 
+#include "heliflex/dds/min_separation_filter.hpp"
 #include "heliflex/errors.hpp"
 
 namespace heliflex::dds {
@@ -210,6 +211,12 @@ Node::Node(const DdsOptions& opt, const std::string& name) {
                : opt.transport == "shm"  ? std::string("shared memory and loopback UDP")
                                          : std::string("loopback UDP"),
                sec ? ", DDS Security on" : "");
+  // Writers filter for decimated readers (heliflex/dds/min_separation_filter.hpp).
+  if (participant_->register_content_filter_factory(kMinSeparationFilter,
+                                                    &MinSeparationFilterFactory::instance()) !=
+      ReturnCode_t::RETCODE_OK)
+    throw std::runtime_error("cannot register the content filter " +
+                             std::string(kMinSeparationFilter));
   publisher_ = participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
   subscriber_ = participant_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
   if (!publisher_ || !subscriber_) throw std::runtime_error("cannot create publisher/subscriber");
@@ -313,7 +320,7 @@ fdds::DataWriter* Node::writer(const std::string& topic_name, const fdds::TypeSu
 }
 
 fdds::DataReader* Node::reader(const std::string& topic_name, const fdds::TypeSupport& type,
-                               QosClass qc, bool best_effort) {
+                               QosClass qc, bool best_effort, double min_separation_s) {
   fdds::DataReaderQos q = subscriber_->get_default_datareader_qos();
   q.reliability().kind =
       best_effort ? fdds::BEST_EFFORT_RELIABILITY_QOS : fdds::RELIABLE_RELIABILITY_QOS;
@@ -330,7 +337,16 @@ fdds::DataReader* Node::reader(const std::string& topic_name, const fdds::TypeSu
   q.reliable_reader_qos().times.heartbeatResponseDelay = eprosima::fastrtps::Duration_t(0, 0);
   q.data_sharing().off();
   // Best effort for the step's own inputs: one wake-up per hop, no acknowledgements.
-  fdds::DataReader* r = subscriber_->create_datareader(topic(topic_name, type), q);
+  fdds::TopicDescription* description = topic(topic_name, type);
+  if (min_separation_s > 0) {
+    // A decimated reader: the writers send it a sample at most every min_separation_s.
+    fdds::ContentFilteredTopic* cft = participant_->create_contentfilteredtopic(
+        topic_name + "/every-" + std::to_string(filtered_++), topic(topic_name, type),
+        kMinSeparationExpression, {std::to_string(min_separation_s)}, kMinSeparationFilter);
+    if (!cft) throw std::runtime_error("cannot create the decimated topic of " + topic_name);
+    description = cft;
+  }
+  fdds::DataReader* r = subscriber_->create_datareader(description, q);
   if (!r) throw std::runtime_error("cannot create reader for " + topic_name);
   return r;
 }

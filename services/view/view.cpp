@@ -278,11 +278,12 @@ class LiveView {
         peers_(node_),
         config_r_(node_, topic::kRunConfig, QosClass::kState),
         summary_r_(node_, topic::kRunSummary, QosClass::kState),
-        // Best effort: a view costs the writers nothing and needs only the newest samples.
-        controls_r_(node_, topic::kControlInputs, QosClass::kData, true),
-        airframe_r_(node_, topic::kAirframeState, QosClass::kData, true),
-        loads_r_(node_, topic::kRotorLoads, QosClass::kData, true),
-        rotor_state_r_(node_, topic::kRotorState, QosClass::kData, true),
+        // Best effort and decimated by the writers to the display rate: a view needs only the
+        // newest samples, and the writers send it only those (min_separation_filter.hpp).
+        controls_r_(node_, topic::kControlInputs, QosClass::kData, true, 1.0 / o.rate_hz),
+        airframe_r_(node_, topic::kAirframeState, QosClass::kData, true, 1.0 / o.rate_hz),
+        loads_r_(node_, topic::kRotorLoads, QosClass::kData, true, 1.0 / o.rate_hz),
+        rotor_state_r_(node_, topic::kRotorState, QosClass::kData, true, 1.0 / o.rate_hz),
         trim_r_(node_, topic::kTrimResult, QosClass::kState),
         pilot_r_(node_, topic::kPilotInput, QosClass::kPilot, true) {
     status_.set_note("live view");

@@ -13,6 +13,9 @@
 #   view       heliflex-view (best effort, 30 frames a second) with a client on its /events
 #
 #   tests/bench/observer_bench.sh [--runs N] [--duration D] [--bin DIR] [--domain D]
+#                                 [--scenario FILE]
+# --scenario runs FILE (e.g. deploy/scenarios/default.yaml, the main job) instead of the
+# two-mass run; --duration is then unused. The CTR is report.json's (the flight's steps).
 # HELIFLEX_OBSERVER_CONDITIONS="none stopped ..." runs only those conditions.
 set -euo pipefail
 root="$(cd "$(dirname "$0")/../.." && pwd)"
@@ -20,12 +23,14 @@ bin="$root/build/bin"
 domain=153
 runs=3
 duration=10
+scenario=""
 while [ $# -gt 0 ]; do
   case "$1" in
     --bin) bin="$(cd "$2" && pwd)"; shift 2 ;;
     --domain) domain="$2"; shift 2 ;;
     --runs) runs="$2"; shift 2 ;;
     --duration) duration="$2"; shift 2 ;;
+    --scenario) scenario="$(cd "$(dirname "$2")" && pwd)/$(basename "$2")"; shift 2 ;;
     *) echo "observer_bench.sh: unknown argument '$1' (see the header of $0)" >&2; exit 2 ;;
   esac
 done
@@ -50,6 +55,10 @@ controls:
     - {control: aux0, shape: step, start_s: 0.0, amplitude: 10.0}
 YAML
 cat > "$work/cyclone.xml" <<XML
+if [ -n "$scenario" ]; then
+  cp "$scenario" "$work/s.yaml"
+  duration=600  # only the observers' own time limits (they are stopped at the run's end)
+fi
 <CycloneDDS><Domain id="any"><General><Interfaces><NetworkInterface address="127.0.0.1"/></Interfaces></General><Discovery><Peers><Peer address="127.0.0.1"/></Peers><ParticipantIndex>auto</ParticipantIndex><MaxAutoParticipantIndex>30</MaxAutoParticipantIndex><SPDPInterval>1s</SPDPInterval></Discovery></Domain></CycloneDDS>
 XML
 
@@ -101,7 +110,8 @@ for r in $(seq 1 "$runs"); do
   done
 done
 base=$(echo ${ctr[none]} | tr ' ' '\n' | sort -g | awk '{a[NR]=$1} END {print a[int((NR+1)/2)]}')
-printf "observer cost, two-mass %s s as fast as possible, %d interleaved runs (%s, %s)\n" "$duration" "$runs" "$(date -u +%F)" "$(hostname)"
+if [ -n "$scenario" ]; then what="$(basename "$scenario")"; else what="two-mass $duration s as fast as possible"; fi
+printf "observer cost, %s, %d interleaved runs (%s, %s)\n" "$what" "$runs" "$(date -u +%F)" "$(hostname)"
 printf "%-14s %-28s %-8s %s\n" condition "CTR per run" median "vs none"
 for c in $conditions; do
   med=$(echo ${ctr[$c]} | tr ' ' '\n' | sort -g | awk '{a[NR]=$1} END {print a[int((NR+1)/2)]}')

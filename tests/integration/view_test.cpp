@@ -192,7 +192,11 @@ TEST_F(View, LiveViewFollowsTheRunAndThePageShowsIt) {
     const auto end = body.find("\n\n", at);
     const auto ev = nlohmann::json::parse(body.substr(at + 6, end - at - 6), nullptr, false);
     ASSERT_TRUE(ev.is_object()) << body;
-    EXPECT_EQ(ev["airframe"]["step"], af.rbegin()->first);  // the run's last state
+    // The newest state the writers sent the view: the run's end, less at most one display
+    // period (the writers decimate for the view: 1/20 s of this real-time run, 25 steps).
+    const long long end_step = ev["airframe"]["step"];
+    EXPECT_LE(end_step, af.rbegin()->first);
+    EXPECT_GE(end_step, af.rbegin()->first - 25);
   }
   // After the run the view still serves its end.
   const auto end = get_json("/state");

@@ -99,8 +99,10 @@ class Node {
   // publish synchronously, which is the low-latency path).
   fdds::DataWriter* writer(const std::string& topic_name, const fdds::TypeSupport& type,
                            QosClass qos, bool asynchronous = false);
+  // min_separation_s > 0: a decimated reader (a sample at most every min_separation_s, filtered
+  // by the writers: heliflex/dds/min_separation_filter.hpp), for observers only.
   fdds::DataReader* reader(const std::string& topic_name, const fdds::TypeSupport& type,
-                           QosClass qos, bool best_effort = false);
+                           QosClass qos, bool best_effort = false, double min_separation_s = 0);
   fdds::DomainParticipant* participant() { return participant_; }
   // A MatchTracker listening to `w`, owned here so that it outlives the writer (deleted with
   // the participant's entities before the trackers go).
@@ -112,6 +114,7 @@ class Node {
   fdds::Publisher* publisher_ = nullptr;
   fdds::Subscriber* subscriber_ = nullptr;
   std::map<std::string, fdds::Topic*> topics_;
+  int filtered_ = 0;  // decimated topics made (their names are unique in the participant)
   std::vector<std::unique_ptr<MatchTracker>> trackers_;
 };
 
@@ -175,8 +178,10 @@ template <class T, class PST>
 class Reader {
  public:
   Reader() = default;
-  Reader(Node& n, const char* topic_name, QosClass q, bool best_effort = false)
-      : type_(new KeySafe<PST>()), r_(n.reader(topic_name, type_, q, best_effort)) {
+  Reader(Node& n, const char* topic_name, QosClass q, bool best_effort = false,
+         double min_separation_s = 0)
+      : type_(new KeySafe<PST>()),
+        r_(n.reader(topic_name, type_, q, best_effort, min_separation_s)) {
     r_->get_statuscondition().set_enabled_statuses(fdds::StatusMask::data_available());
   }
   // Takes the next valid sample; false when none is left. `from`: the writer's participant.
