@@ -5,8 +5,11 @@
 // brackets), "units" (the units alone, comma-separated, empty where a column has none) and
 // "integer_columns" (the 0-based columns that are integers: step, blade). The file carries
 // "format" = "heliflex recording 1". Rows are buffered and written every 256 rows and at each
-// flush (the recorder flushes every 200 ms and at the end); the file is not opened in SWMR mode,
-// so a reader should open it after the run (or after a crash, up to its last flush).
+// flush (the recorder flushes every 200 ms and at the end). The file is in HDF5's latest format
+// and switches to SWMR (single writer, multiple readers) at the first flush after every topic's
+// dataset exists: from then on a reader that opens it with SWMR read access (h5py:
+// File(path, "r", libver="latest", swmr=True); hdf5_to_csv below) reads it while the run goes on,
+// up to the last flush, and after a crash of the recorder the same way.
 #include "recorder_hdf5.hpp"
 
 #include <hdf5.h>
@@ -95,7 +98,11 @@ class Hdf5Recording {
  public:
   explicit Hdf5Recording(const std::string& p) : path(p) {
     H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);  // errors become exceptions naming the file
-    file = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+    // The latest file format: SWMR needs it (readable with HDF5 1.10 and later).
+    const hid_t fapl = H5Pcreate(H5P_FILE_ACCESS);
+    H5Pset_libver_bounds(fapl, H5F_LIBVER_LATEST, H5F_LIBVER_LATEST);
+    file = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl);
+    H5Pclose(fapl);
     if (file < 0) throw std::runtime_error("cannot create " + path + " (HDF5)");
     write_string_attribute(file, "format", kFormat, path);
   }
@@ -131,6 +138,7 @@ class Hdf5Recording {
   std::string path;
   hid_t file = H5I_INVALID_HID;
   std::vector<Dataset> sets;
+  bool swmr = false;  // SWMR writing started (no new dataset or attribute after it)
 };
 
 Hdf5RecordingPtr hdf5_open(const std::string& path) {
@@ -185,13 +193,24 @@ void hdf5_append_row(Hdf5Recording& h, int dataset, const std::vector<double>& v
 void hdf5_flush(Hdf5Recording& h) {
   h.write_all();
   check(H5Fflush(h.file, H5F_SCOPE_GLOBAL), "flushing", h.path);
+  if (!h.swmr && h.sets.size() == std::size(kRecordedTopicNames)) {
+    check(H5Fstart_swmr_write(h.file), "starting SWMR writing", h.path);
+    h.swmr = true;
+  }
 }
 
 void hdf5_to_csv(const std::string& file, const std::string& out_dir) {
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
   if (!std::filesystem::exists(file)) throw ConfigError(file, "(file)", "does not exist");
-  const hid_t f = H5Fopen(file.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
-  if (f < 0) throw ConfigError(file, "(file)", "is not an HDF5 file");
+  if (H5Fis_hdf5(file.c_str()) <= 0) throw ConfigError(file, "(file)", "is not an HDF5 file");
+  // SWMR read access: a recording still being written, or whose recorder crashed, reads up to
+  // its last flush. A file that never switched to SWMR opens without it.
+  hid_t f = H5Fopen(file.c_str(), H5F_ACC_RDONLY | H5F_ACC_SWMR_READ, H5P_DEFAULT);
+  if (f < 0) f = H5Fopen(file.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  if (f < 0)
+    throw ConfigError(file, "(file)",
+                      "cannot be opened: a recorder is still writing it and has not switched to "
+                      "SWMR yet (it does once every topic has recorded a row)");
   struct Closer {
     hid_t f;
     ~Closer() { H5Fclose(f); }

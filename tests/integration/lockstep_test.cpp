@@ -1,6 +1,7 @@
 // Integration tests of the distributed lockstep with real processes (issue: foundation).
 // Each test has its own DDS domain id (see ctest labels in tests/CMakeLists.txt).
 #include <chrono>
+#include <csignal>
 #include <set>
 #include <sstream>
 #include <thread>
@@ -324,6 +325,57 @@ TEST_F(Lockstep, Hdf5RecordingConvertsToTheCsvRecording) {
   EXPECT_NE(read_file(dir_ / "none.log").find("recording.h5: (file): does not exist"),
             std::string::npos)
       << read_file(dir_ / "none.log");
+}
+
+// An HDF5 recording is readable while the run goes on (SWMR: heliflex-report --to-csv of the
+// monitor's file mid-run gives a prefix of the run) and after its recorder is killed (kill -9:
+// again a prefix, up to its last flush); the run itself goes on to its end.
+TEST_F(Lockstep, Hdf5RecordingIsReadableWhileRunningAndAfterAKill) {
+  init(222);
+  const auto sc = write_scenario("bo105.yaml",
+                                 "system: bo105\naircraft: bo105.yaml\n"
+                                 "flight: {speed_kt: 0, altitude_m: 100}\n"
+                                 "fidelity: {modes_per_dof: 2, elements: 10, modal_damping: 0.02}\n"
+                                 "run: {dt_s: 0.002, duration_s: 4.0, pacing: real_time}\n"
+                                 "controls: {trim: {theta0_deg: 7.5, theta0tr_deg: 8}}\n");
+  FullRun r = start_all(sc, dir_ / "run", true, {{"monitor", {"--format", "hdf5"}}});
+  const auto convert = [&](const std::string& name) {
+    Process conv(bin("heliflex-report"),
+                 {(dir_ / "run").string(), "--to-csv", (dir_ / name).string()},
+                 (dir_ / (name + ".log")).string());
+    EXPECT_TRUE(conv.wait_for(kProcessDeadline));
+    return conv.exit_code().value_or(-1);
+  };
+  // While it runs: once the monitor has flushed every topic (a second into the flight).
+  const auto t0 = std::chrono::steady_clock::now();
+  int rc = -1;
+  while (std::chrono::steady_clock::now() - t0 < 20s && !r.supervisor->wait_for(0.2)) {
+    std::filesystem::remove_all(dir_ / "live");
+    if (std::filesystem::exists(dir_ / "run" / "recording.h5") && (rc = convert("live")) == 0 &&
+        count_lines(dir_ / "live" / "airframe_state.csv") > 300)
+      break;
+  }
+  ASSERT_EQ(rc, 0) << read_file(dir_ / "live.log");
+  const std::size_t live_rows = count_lines(dir_ / "live" / "airframe_state.csv");
+  // Then the recorder killed, the run going on.
+  std::this_thread::sleep_for(500ms);
+  r.monitor->signal(SIGKILL);
+  ASSERT_TRUE(r.monitor->wait_for(5));
+  r.monitor.reset();
+  expect_all_exit(r, 0);
+  ASSERT_EQ(convert("killed"), 0) << read_file(dir_ / "killed.log");
+  run_sim(sc, "sim");
+  const std::size_t all_rows = count_lines(dir_ / "sim" / "airframe_state.csv");
+  const std::size_t killed_rows = count_lines(dir_ / "killed" / "airframe_state.csv");
+  EXPECT_LT(live_rows, all_rows);
+  EXPECT_GE(killed_rows, live_rows);
+  EXPECT_LT(killed_rows, all_rows);  // killed before the end
+  for (const char* f : kRecordedTopics)
+    for (const char* name : {"live", "killed"}) {
+      const std::string part = read_file(dir_ / name / f), whole = read_file(dir_ / "sim" / f);
+      EXPECT_GT(count_lines(dir_ / name / f), 1u) << name << " " << f;
+      EXPECT_EQ(whole.substr(0, part.size()), part) << name << " " << f << ": not a prefix";
+    }
 }
 
 // Any of the stepped services killed mid-run: the supervisor ends the run naming it, every
