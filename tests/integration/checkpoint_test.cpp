@@ -282,9 +282,14 @@ TEST_F(Restart, KilledRotorRejoinsAtTheLastCheckpointAndTheRecordingIsUndisturbe
   EXPECT_GT(x["step"].get<long long>(), 1000) << x.dump();
   EXPECT_NE(x["reason"].get<std::string>().find("lost liveliness"), std::string::npos);
   EXPECT_EQ(x["steps_repeated"], x["step"].get<long long>() - 1000);
-  // Lost: at least the liveliness deadline (1 s) before the death was known.
+  // Lost: at least the liveliness deadline (1 s) before the death was known. At most that, the
+  // rejoin, and the repeated steps, each of which may wait for one repair (kRepairAfter, 20 ms)
+  // while the survivors' writers have not yet discovered the new rotor's readers: 1.5-1.7 s
+  // here alone, 12.7 s once in CI with a busy machine (CTR 8, 406 steps repeated at 28 ms).
   EXPECT_GT(x["lost_s"].get<double>(), 1.0) << x.dump();
-  EXPECT_LT(x["lost_s"].get<double>(), 10.0) << x.dump();
+  EXPECT_LT(x["lost_s"].get<double>(),
+            1.0 + x["rejoin_s"].get<double>() + 0.03 * x["steps_repeated"].get<double>() + 2.0)
+      << x.dump();
   EXPECT_GT(x["rejoin_s"].get<double>(), 0.0);
   EXPECT_EQ(rep["timing"]["steps"], 3000);
   EXPECT_NE(log("rotor-2").find("joining run"), std::string::npos) << log("rotor-2");
