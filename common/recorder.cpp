@@ -65,10 +65,6 @@ void start(std::vector<double>& row, std::int64_t step, double t) {
 }
 }  // namespace
 
-constexpr const char* kControlsHeader =
-    "step,t[s],theta0[rad],theta1s[rad],theta1c[rad],theta0tr[rad],aux0[N],aux1[N],aux2[N],"
-    "aux3[N]";
-
 void parse_record_rate(const std::string& spec, const std::string& option, RecordRates& r) {
   constexpr long long RecordRates::*kRate[] = {&RecordRates::controls, &RecordRates::airframe_state,
                                                &RecordRates::rotor_loads, &RecordRates::rotor_state,
@@ -157,51 +153,28 @@ Recorder::Recorder(const std::string& dir, const RecordRates& rates, RecordForma
       blade_loads_(format, dir, kRecordedTopicNames[4], h5_.get()),
       status_(in_dir(dir, "service_status.csv")),
       last_flush_(std::chrono::steady_clock::now()) {
-  controls_.header(kControlsHeader);
-  airframe_.header(
-      "step,t[s],x_earth[m],y_earth[m],z_earth[m],u[m/s],v[m/s],w[m/s],p[rad/s],q[rad/s],"
-      "r[rad/s],q_w,q_x,q_y,q_z,phi[rad],theta[rad],psi[rad],u_dot[m/s2],v_dot[m/s2],"
-      "w_dot[m/s2],p_dot[rad/s2],q_dot[rad/s2],r_dot[rad/s2]");
-  loads_.header(
-      "step,t[s],Fx_fus[N],Fy_fus[N],Fz_fus[N],Mx_fus[Nm],My_fus[Nm],Mz_fus[Nm],Fx_O[N],"
-      "Fy_O[N],Fz_O[N],Mx_O[Nm],My_O[Nm],Mz_O[Nm],thrust[N],torque[Nm],power[W]");
+  // The step inputs' columns come from their field lists (message_fields.hpp).
+  controls_.header(csv_header<ControlSample>());
+  airframe_.header(csv_header<AirframeSample>());
+  loads_.header(csv_header<RotorLoadsSample>());
   status_.header("service,instance,state,step,t[s],heartbeat,message");
 }
 
 void Recorder::controls(const ControlSample& c) {
   if (c.step % rates_.controls != 0) return;
-  start(row_, c.step, c.t);
-  put(row_, c.theta0);
-  put(row_, c.theta1s);
-  put(row_, c.theta1c);
-  put(row_, c.theta0tr);
-  put(row_, c.aux);
+  csv_values(c, row_);
   controls_.row(row_);
 }
 
 void Recorder::airframe(const AirframeSample& a) {
   if (a.step % rates_.airframe_state != 0) return;
-  start(row_, a.step, a.t);
-  put(row_, a.position);
-  put(row_, a.velocity);
-  put(row_, a.rates);
-  put(row_, a.quaternion);
-  put(row_, a.euler);
-  put(row_, a.velocity_dot);
-  put(row_, a.rates_dot);
+  csv_values(a, row_);
   airframe_.row(row_);
 }
 
 void Recorder::rotor_loads(const RotorLoadsSample& l) {
   if (l.step % rates_.rotor_loads != 0) return;
-  start(row_, l.step, l.t);
-  put(row_, l.force_fus);
-  put(row_, l.moment_fus);
-  put(row_, l.force_hub_o);
-  put(row_, l.moment_hub_o);
-  put(row_, l.thrust);
-  put(row_, l.torque);
-  put(row_, l.power);
+  csv_values(l, row_);
   loads_.row(row_);
 }
 
@@ -288,33 +261,26 @@ std::vector<ControlSample> read_controls_csv(const std::string& file) {
   std::ifstream in(file);
   if (!in) throw ConfigError(file, "(file)", "cannot be read (a run folder's controls.csv)");
   std::string line;
-  if (!std::getline(in, line) || line != kControlsHeader)
-    throw ConfigError(file, "line 1",
-                      std::string("not a controls.csv: the header must be ") + kControlsHeader);
+  const std::string header = csv_header<ControlSample>();
+  if (!std::getline(in, line) || line != header)
+    throw ConfigError(file, "line 1", "not a controls.csv: the header must be " + header);
   std::vector<ControlSample> rows;
   long long n = 1;
   while (std::getline(in, line)) {
     ++n;
     const std::string where = "line " + std::to_string(n);
-    ControlSample c;
     std::vector<double> v;
-    if (!parse_csv_numbers(line, v) || v.size() != 10 || v[0] != std::floor(v[0]) || v[0] < 0 ||
-        v[0] > 1e15)
-      throw ConfigError(file, where, "expected a step and 9 finite numbers separated by commas");
+    if (!parse_csv_numbers(line, v) || v.size() != column_count<ControlSample>() ||
+        v[0] != std::floor(v[0]) || v[0] < 0 || v[0] > 1e15)
+      throw ConfigError(file, where,
+                        fmt::format("expected a step and {} finite numbers separated by commas",
+                                    column_count<ControlSample>() - 1));
     const auto step = static_cast<long long>(v[0]);
     if (step != static_cast<long long>(rows.size()))
       throw ConfigError(file, where,
                         fmt::format("step {} where step {} was due (steps 0, 1, 2, ... in order)",
                                     step, rows.size()));
-    c.step = step;
-    c.t = v[1];
-    c.theta0 = v[2];
-    c.theta1s = v[3];
-    c.theta1c = v[4];
-    c.theta0tr = v[5];
-    for (int i = 0; i < 4; ++i)
-      c.aux[static_cast<std::size_t>(i)] = v[6 + static_cast<std::size_t>(i)];
-    rows.push_back(c);
+    rows.push_back(from_csv_values<ControlSample>(v.data()));
   }
   return rows;
 }

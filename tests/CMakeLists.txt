@@ -20,6 +20,11 @@ target_compile_definitions(topology_tests PRIVATE HELIFLEX_SOURCE_DIR="${CMAKE_S
 target_compile_options(topology_tests PRIVATE ${HELIFLEX_WARNINGS})
 gtest_discover_tests(topology_tests PROPERTIES LABELS unit TIMEOUT 60)
 
+add_executable(message_fields_tests unit/message_fields_test.cpp)
+target_link_libraries(message_fields_tests PRIVATE heliflex_shell GTest::gtest_main)
+target_compile_options(message_fields_tests PRIVATE ${HELIFLEX_WARNINGS})
+gtest_discover_tests(message_fields_tests PROPERTIES LABELS unit TIMEOUT 60)
+
 add_executable(min_separation_filter_tests unit/min_separation_filter_test.cpp)
 target_link_libraries(min_separation_filter_tests PRIVATE heliflex_dds GTest::gtest_main)
 target_compile_options(min_separation_filter_tests PRIVATE ${HELIFLEX_WARNINGS})

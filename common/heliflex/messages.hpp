@@ -8,6 +8,8 @@
 #include <cstdint>
 #include <vector>
 
+#include "heliflex/message_fields.hpp"
+
 namespace heliflex {
 
 using Vec3 = std::array<double, 3>;
@@ -21,15 +23,15 @@ struct ControlSample {
   double theta0tr = 0;          // rad, tail rotor collective
   std::array<double, 4> aux{};  // verification systems: external inputs (N)
   bool operator==(const ControlSample&) const = default;
-  template <class V, class S>  // state_archive.hpp
+  template <class V, class S>  // the one field list (message_fields.hpp)
   static void fields(V& v, S& s) {
-    v("step", s.step);
-    v("t", s.t);
-    v("theta0", s.theta0);
-    v("theta1s", s.theta1s);
-    v("theta1c", s.theta1c);
-    v("theta0tr", s.theta0tr);
-    v("aux", s.aux);
+    v("step", s.step, Columns{"step", ""});
+    v("t", s.t, Columns{"t", "s"});
+    v("theta0", s.theta0, Columns{"theta0", "rad"});
+    v("theta1s", s.theta1s, Columns{"theta1s", "rad"});
+    v("theta1c", s.theta1c, Columns{"theta1c", "rad"});
+    v("theta0tr", s.theta0tr, Columns{"theta0tr", "rad"});
+    v("aux", s.aux, Columns{"aux0,aux1,aux2,aux3", "N"});
   }
 };
 
@@ -57,17 +59,17 @@ struct AirframeSample {
   Vec3 velocity_dot{};                           // m/s^2
   Vec3 rates_dot{};                              // rad/s^2
   bool operator==(const AirframeSample&) const = default;
-  template <class V, class S>  // state_archive.hpp
+  template <class V, class S>  // the one field list (message_fields.hpp)
   static void fields(V& v, S& s) {
-    v("step", s.step);
-    v("t", s.t);
-    v("position", s.position);
-    v("velocity", s.velocity);
-    v("rates", s.rates);
-    v("quaternion", s.quaternion);
-    v("euler", s.euler);
-    v("velocity_dot", s.velocity_dot);
-    v("rates_dot", s.rates_dot);
+    v("step", s.step, Columns{"step", ""});
+    v("t", s.t, Columns{"t", "s"});
+    v("position", s.position, Columns{"x_earth,y_earth,z_earth", "m"});
+    v("velocity", s.velocity, Columns{"u,v,w", "m/s"});
+    v("rates", s.rates, Columns{"p,q,r", "rad/s"});
+    v("quaternion", s.quaternion, Columns{"q_w,q_x,q_y,q_z", ""});
+    v("euler", s.euler, Columns{"phi,theta,psi", "rad"});
+    v("velocity_dot", s.velocity_dot, Columns{"u_dot,v_dot,w_dot", "m/s2"});
+    v("rates_dot", s.rates_dot, Columns{"p_dot,q_dot,r_dot", "rad/s2"});
   }
 };
 
@@ -81,6 +83,19 @@ struct RotorLoadsSample {
   double thrust = 0;    // N
   double torque = 0;    // N m
   double power = 0;     // W
+  bool operator==(const RotorLoadsSample&) const = default;
+  template <class V, class S>  // the one field list (message_fields.hpp)
+  static void fields(V& v, S& s) {
+    v("step", s.step, Columns{"step", ""});
+    v("t", s.t, Columns{"t", "s"});
+    v("force_fus", s.force_fus, Columns{"Fx_fus,Fy_fus,Fz_fus", "N"});
+    v("moment_fus", s.moment_fus, Columns{"Mx_fus,My_fus,Mz_fus", "Nm"});
+    v("force_hub_o", s.force_hub_o, Columns{"Fx_O,Fy_O,Fz_O", "N"});
+    v("moment_hub_o", s.moment_hub_o, Columns{"Mx_O,My_O,Mz_O", "Nm"});
+    v("thrust", s.thrust, Columns{"thrust", "N"});
+    v("torque", s.torque, Columns{"torque", "Nm"});
+    v("power", s.power, Columns{"power", "W"});
+  }
 };
 
 struct RotorStateSample {

@@ -24,6 +24,8 @@
 #include <type_traits>
 #include <vector>
 
+#include "heliflex/message_fields.hpp"
+
 namespace heliflex {
 
 class StateWriter;
@@ -92,6 +94,11 @@ class StateWriter {
     for (const T& e : list) (*this)("", e);
   }
 
+  // A message's field (message_fields.hpp): its columns are not part of the archive.
+  template <class T, class C>
+  requires std::same_as<C, Columns>
+  void operator()(std::string_view name, const T& x, const C&) { (*this)(name, x); }
+
   // A section marker (a group without a field list): the reader checks it with group().
   void group(std::string_view name) { put(name, StateTag::kStruct, 1, nullptr, 0); }
 
@@ -146,6 +153,11 @@ class StateReader {
                                                      std::array<T, N>& list) {
     read_list(name, N, list.data());
   }
+
+  // A message's field (message_fields.hpp): its columns are not part of the archive.
+  template <class T, class C>
+  requires std::same_as<C, Columns>
+  void operator()(std::string_view name, T& x, const C&) { (*this)(name, x); }
 
   void group(std::string_view name) { get(name, StateTag::kStruct, 1, nullptr, 0); }
 

@@ -482,6 +482,7 @@ class LiveView {
 
 // A CSV recording: the header's names without their units ("u[m/s]" -> "u"), rows of numbers.
 struct Table {
+  std::string header;  // the header line as recorded
   std::map<std::string, std::size_t> column;
   std::vector<std::vector<double>> rows;
   double at(std::size_t row, const char* name) const { return rows[row][column.at(name)]; }
@@ -496,6 +497,7 @@ Table read_table(const std::string& path) {
   Table t;
   std::string line;
   std::getline(in, line);
+  t.header = line;
   std::stringstream header(line);
   std::string name;
   for (std::size_t i = 0; std::getline(header, name, ','); ++i)
@@ -515,28 +517,17 @@ Table read_table(const std::string& path) {
   return t;
 }
 
-AirframeSample airframe_row(const Table& t, std::size_t i) {
-  AirframeSample a;
-  a.step = static_cast<std::int64_t>(t.at(i, "step"));
-  a.t = t.at(i, "t");
-  a.position = {t.at(i, "x_earth"), t.at(i, "y_earth"), t.at(i, "z_earth")};
-  a.velocity = {t.at(i, "u"), t.at(i, "v"), t.at(i, "w")};
-  a.rates = {t.at(i, "p"), t.at(i, "q"), t.at(i, "r")};
-  a.quaternion = {t.at(i, "q_w"), t.at(i, "q_x"), t.at(i, "q_y"), t.at(i, "q_z")};
-  a.euler = {t.at(i, "phi"), t.at(i, "theta"), t.at(i, "psi")};
-  a.velocity_dot = {t.at(i, "u_dot"), t.at(i, "v_dot"), t.at(i, "w_dot")};
-  a.rates_dot = {t.at(i, "p_dot"), t.at(i, "q_dot"), t.at(i, "r_dot")};
-  return a;
+// The step inputs' rows, by their field lists (message_fields.hpp); a file whose header is not
+// the list's is refused naming it.
+template <MessageFields S>
+void check_header(const Table& t, const std::string& file) {
+  if (t.header != csv_header<S>())
+    throw ConfigError(file, "line 1",
+                      "not a heliflex recording: the header must be " + csv_header<S>());
 }
-ControlSample controls_row(const Table& t, std::size_t i) {
-  ControlSample c;
-  c.step = static_cast<std::int64_t>(t.at(i, "step"));
-  c.t = t.at(i, "t");
-  c.theta0 = t.at(i, "theta0");
-  c.theta1s = t.at(i, "theta1s");
-  c.theta1c = t.at(i, "theta1c");
-  c.theta0tr = t.at(i, "theta0tr");
-  return c;
+template <MessageFields S>
+S sample_row(const Table& t, std::size_t i) {
+  return from_csv_values<S>(t.rows[i].data());
 }
 RotorStateSample rotor_state_row(const Table& t, std::size_t i) {
   RotorStateSample r;
@@ -547,16 +538,6 @@ RotorStateSample rotor_state_row(const Table& t, std::size_t i) {
   for (std::size_t j = 0; j < 6; ++j) r.multiblade[j] = t.at(i, names[j]);
   return r;
 }
-RotorLoadsSample loads_row(const Table& t, std::size_t i) {
-  RotorLoadsSample l;
-  l.step = static_cast<std::int64_t>(t.at(i, "step"));
-  l.t = t.at(i, "t");
-  l.thrust = t.at(i, "thrust");
-  l.torque = t.at(i, "torque");
-  l.power = t.at(i, "power");
-  return l;
-}
-
 // The newest row of `t` whose step is at most `step` (rows in step order), or none.
 std::optional<std::size_t> row_at(const Table& t, long long step) {
   std::size_t lo = 0, hi = t.rows.size();
@@ -654,10 +635,10 @@ int replay(const ViewOptions& o, FrameStore& store) {
   const Table ct = read_table(dir + "/controls.csv");
   const Table rl = read_table(dir + "/rotor_loads.csv");
   const Table rs = read_table(dir + "/rotor_state.csv");
+  check_header<AirframeSample>(af, dir + "/airframe_state.csv");
+  check_header<ControlSample>(ct, dir + "/controls.csv");
+  check_header<RotorLoadsSample>(rl, dir + "/rotor_loads.csv");
   if (af.rows.size() < 2) throw ConfigError(dir + "/airframe_state.csv", "(rows)", "fewer than 2");
-  for (const char* c : {"step", "t", "u", "p", "phi", "q_w", "z_earth"})
-    if (!af.column.count(c))
-      throw ConfigError(dir + "/airframe_state.csv", c, "column missing (not a Bo 105 recording)");
   const long long first = static_cast<long long>(af.at(0, "step"));
   const long long last = static_cast<long long>(af.at(af.rows.size() - 1, "step"));
   const double dt = af.at(1, "t") - af.at(0, "t");
@@ -671,11 +652,11 @@ int replay(const ViewOptions& o, FrameStore& store) {
   // The frame of step k (each table's newest row at or before it).
   const auto frame_at = [&](long long k) {
     const auto ia = row_at(af, k), ic = row_at(ct, k), il = row_at(rl, k), is = row_at(rs, k);
-    const AirframeSample a = airframe_row(af, *ia);
+    const AirframeSample a = sample_row<AirframeSample>(af, *ia);
     std::optional<ControlSample> c;
     std::optional<RotorLoadsSample> l;
-    if (ic) c = controls_row(ct, *ic);
-    if (il) l = loads_row(rl, *il);
+    if (ic) c = sample_row<ControlSample>(ct, *ic);
+    if (il) l = sample_row<RotorLoadsSample>(rl, *il);
     std::optional<RotorStateSample> rot;
     if (is && rs.column.count("beta0")) rot = rotor_state_row(rs, *is);
     ViewSamples v;
