@@ -182,44 +182,65 @@ class RoleLoop {
     ws_.attach_condition(peers_.condition());
     ws_.attach_condition(config_r_.condition());
     ws_.attach_condition(grant_r_.condition());
-    if (role_ == Role::kControls) {
+    // The endpoints this role has in every run, by the topic table (topology.hpp): the
+    // unconditional edges and the trim's (made before the config says whether the run trims).
+    // The conditional ones (SCAS, a live pilot, checkpoint parts) follow the run config.
+    RunShape base;
+    base.trim = true;
+    const auto has = [&](const char* topic, Side side) {
+      return takes_part(topic, role_party(role_), side, base);
+    };
+    if (has(topic::kControlInputs, Side::kWriter))
       controls_out_.emplace(node_, topic::kControlInputs, topic::kRepairControlInputs);
-    } else {
+    if (has(topic::kControlInputs, Side::kReader)) {
       controls_in_.emplace(node_, topic::kControlInputs, topic::kRepairControlInputs);
       ws_.attach_condition(controls_in_->reader.condition());
       ws_.attach_condition(controls_in_->repair.condition());
+    }
+    // Every consumer of a step input re-requests it; every producer answers re-requests.
+    if (has(topic::kStepInputRequest, Side::kWriter))
       request_w_.emplace(node_, topic::kStepInputRequest, QosClass::kRepair);
+    if (has(topic::kStepInputRequest, Side::kReader)) {
+      request_r_.emplace(node_, topic::kStepInputRequest, QosClass::kRepair);
+      ws_.attach_condition(request_r_->condition());
     }
-    // Every producer of a step input answers re-requests for it.
-    request_r_.emplace(node_, topic::kStepInputRequest, QosClass::kRepair);
-    ws_.attach_condition(request_r_->condition());
-    if (role_ == Role::kRotor) {
+    if (has(topic::kRotorLoads, Side::kWriter))
       loads_out_.emplace(node_, topic::kRotorLoads, topic::kRepairRotorLoads);
+    if (has(topic::kRotorState, Side::kWriter))
       rotor_state_w_.emplace(node_, topic::kRotorState, QosClass::kData);
+    if (has(topic::kBladeLoads, Side::kWriter))
       blade_w_.emplace(node_, topic::kBladeLoads, QosClass::kData);
-      airframe_in_.emplace(node_, topic::kAirframeState, topic::kRepairAirframeState);
-      ws_.attach_condition(airframe_in_->reader.condition());
-      ws_.attach_condition(airframe_in_->repair.condition());
-    }
-    if (role_ == Role::kAirframe) {
+    if (has(topic::kAirframeState, Side::kReader)) add_airframe_reader();
+    if (has(topic::kAirframeState, Side::kWriter))
       airframe_out_.emplace(node_, topic::kAirframeState, topic::kRepairAirframeState);
+    if (has(topic::kRotorLoads, Side::kReader)) {
       loads_in_.emplace(node_, topic::kRotorLoads, topic::kRepairRotorLoads);
       ws_.attach_condition(loads_in_->reader.condition());
       ws_.attach_condition(loads_in_->repair.condition());
     }
     // Trim (docs/DESIGN.md §4): rotor and airframe answer held evaluations; the airframe
     // takes the rotor's answer; every service flies from the trim result.
-    trim_result_r_.emplace(node_, topic::kTrimResult, QosClass::kState);
-    ws_.attach_condition(trim_result_r_->condition());
-    if (role_ != Role::kControls) {
+    if (has(topic::kTrimResult, Side::kReader)) {
+      trim_result_r_.emplace(node_, topic::kTrimResult, QosClass::kState);
+      ws_.attach_condition(trim_result_r_->condition());
+    }
+    if (has(topic::kTrimPoint, Side::kReader)) {
       trim_point_r_.emplace(node_, topic::kTrimPoint, QosClass::kTrim);
-      trim_eval_w_.emplace(node_, topic::kTrimEvaluation, QosClass::kTrim);
       ws_.attach_condition(trim_point_r_->condition());
     }
-    if (role_ == Role::kAirframe) {
+    if (has(topic::kTrimEvaluation, Side::kWriter))
+      trim_eval_w_.emplace(node_, topic::kTrimEvaluation, QosClass::kTrim);
+    if (has(topic::kTrimEvaluation, Side::kReader)) {
       trim_eval_r_.emplace(node_, topic::kTrimEvaluation, QosClass::kTrim);
       ws_.attach_condition(trim_eval_r_->condition());
     }
+  }
+
+  // The step's airframe state and its repairs (the rotor; the controls with SCAS).
+  void add_airframe_reader() {
+    airframe_in_.emplace(node_, topic::kAirframeState, topic::kRepairAirframeState);
+    ws_.attach_condition(airframe_in_->reader.condition());
+    ws_.attach_condition(airframe_in_->repair.condition());
   }
 
   int run() {
@@ -275,11 +296,13 @@ class RoleLoop {
           }
           if (controls_->needs_airframe()) {
             // SCAS: the controls of step k wait for the airframe state of step k, and ask
-            // for it again when it is lost, like the rotor.
-            airframe_in_.emplace(node_, topic::kAirframeState, topic::kRepairAirframeState);
-            ws_.attach_condition(airframe_in_->reader.condition());
-            ws_.attach_condition(airframe_in_->repair.condition());
-            request_w_.emplace(node_, topic::kStepInputRequest, QosClass::kRepair);
+            // for it again when it is lost, like the rotor (the table's SCAS edges).
+            RunShape scas;
+            scas.scas = true;
+            if (takes_part(topic::kAirframeState, party::kControls, Side::kReader, scas))
+              add_airframe_reader();
+            if (takes_part(topic::kStepInputRequest, party::kControls, Side::kWriter, scas))
+              request_w_.emplace(node_, topic::kStepInputRequest, QosClass::kRepair);
           }
           break;
         case Role::kRotor:
@@ -860,6 +883,11 @@ class RoleLoop {
       return refuse(e.what(), e.what());
     }
     part_loaded_ = true;
+    // The grants seen so far are of the steps before the part: a restarted process received
+    // the grants sent before the fault was known, and with them published its first state
+    // before the others had rolled back (they dropped it as an old step, CI under load). From
+    // the part on, only the supervisor's grants after every service is back count.
+    grant_until_ = -1;
     return std::nullopt;
   }
 
