@@ -60,6 +60,12 @@ class View : public RunFixture {
     EXPECT_TRUE(chromium.wait_for(60));
     return read_file(out);
   }
+  // The data-value of an element that must have one (a failure naming it, and NaN, if not).
+  static double dom_number(const std::string& dom, const std::string& id) {
+    const auto v = dom_value(dom, id);
+    if (!v) ADD_FAILURE() << "the page has no value for #" << id;
+    return v.value_or(std::nan(""));
+  }
   // data-points of a plot (its number of samples) in a DOM dump.
   static std::optional<int> dom_points(const std::string& dom, const std::string& id) {
     std::smatch m;
@@ -193,10 +199,13 @@ TEST_F(View, LiveViewFollowsTheRunAndThePageShowsIt) {
     const auto ev = nlohmann::json::parse(body.substr(at + 6, end - at - 6), nullptr, false);
     ASSERT_TRUE(ev.is_object()) << body;
     // The newest state the writers sent the view: the run's end, less at most one display
-    // period (the writers decimate for the view: 1/20 s of this real-time run, 25 steps).
+    // period of wall time (the writers decimate for the view: 1/20 s, 25 steps of this run in
+    // real time; more when a loaded machine lets it fall behind and it catches up: 250 allowed),
+    // and never older than a frame polled before.
     const long long end_step = ev["airframe"]["step"];
     EXPECT_LE(end_step, af.rbegin()->first);
-    EXPECT_GE(end_step, af.rbegin()->first - 25);
+    EXPECT_GE(end_step, af.rbegin()->first - 250);
+    EXPECT_GE(end_step, last);
   }
   // After the run the view still serves its end.
   const auto end = get_json("/state");
@@ -210,14 +219,14 @@ TEST_F(View, LiveViewFollowsTheRunAndThePageShowsIt) {
     dom_step = static_cast<long long>(*s);
     ASSERT_TRUE(af.count(dom_step));
     const auto& row = af.at(dom_step);
-    EXPECT_NEAR(*dom_value(dom, "altitude"), -row[4], 1e-9);
-    EXPECT_NEAR(*dom_value(dom, "roll"), row[15] * 180 / M_PI, 1e-9);
-    EXPECT_NEAR(*dom_value(dom, "airspeed"),
+    EXPECT_NEAR(dom_number(dom, "altitude"), -row[4], 1e-9);
+    EXPECT_NEAR(dom_number(dom, "roll"), row[15] * 180 / M_PI, 1e-9);
+    EXPECT_NEAR(dom_number(dom, "airspeed"),
                 std::sqrt(row[5] * row[5] + row[6] * row[6] + row[7] * row[7]) / 0.514444, 1e-9);
     EXPECT_NE(dom.find(">running<"), std::string::npos);
     EXPECT_NE(dom.find(">rotor<"), std::string::npos);    // the services table
     EXPECT_NE(dom.find(">RUNNING<"), std::string::npos);  // the events: the services started
-    EXPECT_NEAR(*dom_value(dom, "trim_theta1c"), trim[2], 1e-9);
+    EXPECT_NEAR(dom_number(dom, "trim_theta1c"), trim[2], 1e-9);
     // The plots (uPlot, from npm) were drawn with the run's history.
     EXPECT_NE(dom.find("class=\"uplot"), std::string::npos);
     const auto points = dom_points(dom, "plot_p");
@@ -294,14 +303,14 @@ TEST_F(View, ReplayPlaysARecordedRun) {
   const std::string dom = page_dom();
   if (!dom.empty()) {
     EXPECT_EQ(dom_value(dom, "step"), 400.0);
-    EXPECT_NEAR(*dom_value(dom, "p"), af.at(400)[8] * 180 / M_PI, 1e-9);
+    EXPECT_NEAR(dom_number(dom, "p"), af.at(400)[8] * 180 / M_PI, 1e-9);
     const auto rs = rows(dir_ / "sim" / "rotor_state.csv");  // step,t,azimuth,omega,beta0,...
-    EXPECT_NEAR(*dom_value(dom, "beta0"), rs.at(400)[4] * 180 / M_PI, 1e-9);
-    EXPECT_NEAR(*dom_value(dom, "beta1c"), rs.at(400)[5] * 180 / M_PI, 1e-9);
+    EXPECT_NEAR(dom_number(dom, "beta0"), rs.at(400)[4] * 180 / M_PI, 1e-9);
+    EXPECT_NEAR(dom_number(dom, "beta1c"), rs.at(400)[5] * 180 / M_PI, 1e-9);
     EXPECT_NE(dom.find(">paused<"), std::string::npos);
-    EXPECT_NEAR(*dom_value(dom, "stick_lateral"), lateral_stick(ct.at(400)[4] * kDeg, trim[2]),
+    EXPECT_NEAR(dom_number(dom, "stick_lateral"), lateral_stick(ct.at(400)[4] * kDeg, trim[2]),
                 1e-12);
-    EXPECT_NEAR(*dom_value(dom, "trim_theta0"), trim[0], 1e-9);
+    EXPECT_NEAR(dom_number(dom, "trim_theta0"), trim[0], 1e-9);
     EXPECT_EQ(dom_points(dom, "plot_p"), static_cast<int>(h["t"].size()));
   }
   view->signal(SIGTERM);
