@@ -1,0 +1,131 @@
+// The role shell's checkpoint parts, a resumed start and the rollback after a restart
+// (docs/DESIGN.md §7).
+#include <spdlog/spdlog.h>
+
+#include "heliflex/errors.hpp"
+#include "heliflex/run_checkpoint.hpp"
+#include "role_loop.hpp"
+
+namespace heliflex::dds::role_shell {
+
+void RoleLoop::publish_state_before(std::int64_t k) {
+  if (!state_w_) return;
+  const std::int64_t every = config_.checkpoint_every_steps();
+  if (k == 0 ? !saves_trim_ : every == 0 || k % every != 0) return;
+  std::string part;
+  switch (role_) {
+    case Role::kControls:
+      part = controls_part(*controls_);
+      break;
+    case Role::kRotor:
+      part = rotor_part(*rotor_);
+      break;
+    case Role::kAirframe:
+      part = airframe_part(*airframe_, current_airframe_);
+      break;
+  }
+  state_msg_.run_id(run_id_);
+  state_msg_.service(name_);
+  state_msg_.step(k);
+  state_msg_.state().assign(part.begin(), part.end());
+  state_w_->write(state_msg_);
+}
+
+std::optional<int> RoleLoop::take_resume_state() {
+  const auto deadline =
+      SteadyClock::now() + std::chrono::duration<double>(scenario_.deadlines.configure_s);
+  heliflex::ModelState m;
+  while (!g_stop_requested) {
+    wait_once();
+    peers_.poll();
+    while (resume_r_->take(m)) {
+      if (m.run_id() != run_id_ || m.step() != join_step_) {
+        count_rejected();
+        continue;
+      }
+      if (m.service().to_string() != name_) continue;  // another service's part
+      if (const auto rc = load_part(m)) return *rc;
+      next_k_ = join_step_;
+      status_.set_step(join_step_ - 1,
+                       config_.t0() + static_cast<double>(join_step_ - 1) * config_.dt());
+      status_.set_restarts(restarts_);  // a restart's: the supervisor's cue
+      status_.set_state(heliflex::SERVICE_READY);
+      spdlog::info("resuming at step {} from the checkpoint the supervisor sent", join_step_);
+      return std::nullopt;
+    }
+    if (const auto rc = take_grants()) return *rc;
+    if (const auto rc = supervisor_lost(true)) return *rc;
+    if (SteadyClock::now() > deadline) {
+      const std::string why = fmt::format(
+          "no ResumeState of step {} within {} s "
+          "(deadlines.configure_s)",
+          join_step_, scenario_.deadlines.configure_s);
+      status_.set_state(heliflex::SERVICE_ERROR, why);
+      return finish(exit_code::kPeerFault, why);
+    }
+  }
+  status_.set_state(heliflex::SERVICE_ERROR, "stopped by signal");
+  return finish(exit_code::kSignal, "stopped by signal");
+}
+
+std::optional<int> RoleLoop::load_part(const heliflex::ModelState& m) {
+  const std::string part(m.state().begin(), m.state().end());
+  const std::string what = fmt::format("ResumeState of step {} for {}", m.step(), name_);
+  try {
+    switch (role_) {
+      case Role::kControls:
+        load_controls_part(part, what, *controls_);
+        break;
+      case Role::kRotor:
+        load_rotor_part(part, what, *rotor_);
+        break;
+      case Role::kAirframe:
+        load_airframe_part(part, what, *airframe_, current_airframe_);
+        break;
+    }
+  } catch (const ConfigError& e) {
+    return refuse(e.what(), e.what());
+  }
+  part_loaded_ = true;
+  // The grants seen so far are of the steps before the part: a restarted process received
+  // the grants sent before the fault was known, and with them published its first state
+  // before the others had rolled back (they dropped it as an old step, CI under load). From
+  // the part on, only the supervisor's grants after every service is back count.
+  grant_until_ = -1;
+  return std::nullopt;
+}
+
+std::optional<int> RoleLoop::take_rollback() {
+  while (resume_r_->take(rollback_msg_)) {
+    const heliflex::ModelState& m = rollback_msg_;
+    if (m.service().to_string() != name_) continue;  // another service's part
+    if (m.run_id() != run_id_ || m.step() < first_step_ || m.step() > next_k_) {
+      count_rejected();
+      continue;
+    }
+    if (const auto rc = load_part(m)) return *rc;
+    const std::int64_t k = m.step();
+    drain_inputs();
+    auto reset = [](auto& port) {
+      port.ring.clear();
+      port.latest = port.requested_step = port.blocked_step = -1;
+    };
+    if (controls_in_) reset(*controls_in_);
+    if (airframe_in_) reset(*airframe_in_);
+    if (loads_in_) reset(*loads_in_);
+    if (controls_out_) controls_out_->history.clear();
+    if (airframe_out_) airframe_out_->history.clear();
+    if (loads_out_) loads_out_->history.clear();
+    spdlog::warn("rolled back from step {} to step {} (restart {})", next_k_, k, restarts_ + 1);
+    next_k_ = k;
+    initial_published_ = false;  // the airframe publishes its state of step k again
+    ++restarts_;
+    status_.set_step(k - 1, config_.t0() + static_cast<double>(k - 1) * config_.dt());
+    status_.set_restarts(restarts_);
+    status_.set_state(heliflex::SERVICE_RUNNING);
+    last_progress_ = SteadyClock::now();
+  }
+  return std::nullopt;
+}
+
+}  // namespace heliflex::dds::role_shell

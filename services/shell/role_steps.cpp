@@ -1,0 +1,392 @@
+// The role shell's step loop (docs/DESIGN.md §3): inputs, repairs, pacing, the outputs.
+#include <spdlog/spdlog.h>
+
+#include "heliflex/errors.hpp"
+#include "heliflex/pilot_controls.hpp"
+#include "role_loop.hpp"
+
+namespace heliflex::dds::role_shell {
+
+// The listener is attached for the step loop's lifetime; meanwhile the critical reader's
+// condition leaves the wait set (the guard condition takes its place).
+class RoleLoop::CriticalInputScope {
+ public:
+  explicit CriticalInputScope(RoleLoop& l) : loop_(l) {
+    if (loop_.airframe_in_) reader_cond_ = &loop_.airframe_in_->reader.condition();
+    if (loop_.loads_in_) reader_cond_ = &loop_.loads_in_->reader.condition();
+    if (!reader_cond_) return;
+    loop_.ws_.detach_condition(*reader_cond_);
+    loop_.ws_.attach_condition(loop_.critical_guard_);
+    loop_.listening_ = true;
+    set(&loop_.critical_listener_);
+  }
+  // A callback already under way when the listener is removed finds listening_ false (the
+  // listener, the mutex and the flag outlive the readers: declared before node_).
+  ~CriticalInputScope() {
+    if (!reader_cond_) return;
+    set(nullptr);
+    {
+      std::lock_guard<std::mutex> lk(loop_.step_mutex_);
+      loop_.listening_ = false;
+    }
+    loop_.ws_.detach_condition(loop_.critical_guard_);
+    loop_.ws_.attach_condition(*reader_cond_);
+  }
+  CriticalInputScope(const CriticalInputScope&) = delete;
+  CriticalInputScope& operator=(const CriticalInputScope&) = delete;
+
+ private:
+  void set(fdds::DataReaderListener* l) {
+    if (loop_.airframe_in_) loop_.airframe_in_->reader.set_listener(l);
+    if (loop_.loads_in_) loop_.loads_in_->reader.set_listener(l);
+  }
+  RoleLoop& loop_;
+  fdds::Condition* reader_cond_ = nullptr;
+};
+
+template <class S>
+bool RoleLoop::accept_into(const std::string_view run_id, const S& s, StepRing<S>& ring,
+                           bool repair) {
+  enum class Why { kNone, kForeignRun, kStepOutOfRange, kSecondSample, kNonFinite };
+  Why why = Why::kNone;
+  if (run_id != run_id_)
+    why = Why::kForeignRun;
+  else if (s.step < next_k_ || s.step > n_steps_)
+    why = Why::kStepOutOfRange;
+  else if (ring.get(s.step))
+    why = Why::kSecondSample;
+  else if (!all_finite(s))
+    why = Why::kNonFinite;
+  if (why == Why::kNone) {
+    ring.put(s, repair);
+    if (repair) {
+      ++repaired_;
+      status_.set_repaired(static_cast<unsigned long long>(repaired_));
+      spdlog::info("step input recovered by re-request: step {}", s.step);
+    }
+    return true;
+  }
+  // Duplicates of this run's valid samples are expected around a repair: the answer to a
+  // request when the original came after all, or the late original of a repaired step (a
+  // request is made after kRepairAfter, so a slow delivery is asked for too). Neither is
+  // counted; a stranger's sample is.
+  const bool duplicate = (why == Why::kStepOutOfRange || why == Why::kSecondSample) &&
+                         all_finite(s) && (repair || ring.repaired(s.step));
+  if (duplicate) return false;
+  count_rejected();
+  if (rejected_ <= 3 || rejected_ % 1000 == 0) {
+    static constexpr const char* kWhy[] = {"", "foreign run_id", "step out of range",
+                                           "second sample for a step", "non-finite value"};
+    spdlog::warn("rejected sample #{} ({}: run '{}', step {})", rejected_,
+                 kWhy[static_cast<int>(why)], run_id, s.step);
+  }
+  return false;
+}
+
+template <class Port>
+void RoleLoop::drain(Port& p) {
+  typename Port::Sample sample;
+  while (p.reader.take(p.msg)) {
+    from_idl(p.msg, sample);
+    if (!drops_.drops.empty() && drops_.take(p.topic, sample.step)) {
+      spdlog::warn("fault hook: {} step {} dropped as if lost", p.topic, sample.step);
+      continue;
+    }
+    // Only a sample that is used counts for gap detection: a stranger's sample for a far
+    // step must not make every later step look lost.
+    if (accept_into(std::string_view(p.msg.run_id().c_str()), sample, p.ring, false))
+      p.latest = std::max<std::int64_t>(p.latest, sample.step);
+  }
+  while (p.repair.take(p.msg)) {
+    from_idl(p.msg, sample);
+    accept_into(std::string_view(p.msg.run_id().c_str()), sample, p.ring, true);
+  }
+}
+
+void RoleLoop::drain_inputs() {
+  if (controls_in_) drain(*controls_in_);
+  if (airframe_in_) drain(*airframe_in_);
+  if (loads_in_) drain(*loads_in_);
+}
+
+SteadyClock::time_point RoleLoop::slot_start(std::int64_t k) const {
+  return anchor_ + std::chrono::duration_cast<SteadyClock::duration>(std::chrono::duration<double>(
+                       static_cast<double>(k - first_step_) * slot_s_));
+}
+
+bool RoleLoop::compute() {
+  bool progress = false;
+  const double dt = config_.dt();
+  if (role_ == Role::kAirframe && !initial_published_ && grant_until_ >= 0) {
+    // A resumed or restarted run, or one from a saved trim, starts from the part's sample.
+    if (!part_loaded_) current_airframe_ = airframe_->initial_state(config_.t0());
+    airframe_out_->write(current_airframe_, run_id_);
+    initial_published_ = true;
+    progress = true;
+  }
+  while (next_k_ <= grant_until_ && next_k_ < n_steps_) {
+    const std::int64_t k = next_k_;
+    const double t = config_.t0() + static_cast<double>(k) * dt;
+    const auto t_start = SteadyClock::now();
+    if (role_ == Role::kControls) {
+      // Paced: step k is released at its wall-clock slot (behind it: at once, catching up).
+      if (paced_ && t_start < slot_start(k)) break;
+      if (airframe_in_) {  // SCAS: rate feedback from the airframe state of this step
+        const AirframeSample* a = airframe_in_->ring.get(k);
+        if (!a) break;
+        publish_state_before(k);
+        controls_->set_airframe(*a);
+      } else {
+        publish_state_before(k);
+      }
+      if (pilot_r_) take_pilot_input(t_start);
+      controls_out_->write(controls_->inputs(k, t), run_id_);
+    } else if (role_ == Role::kRotor) {
+      const ControlSample* c = controls_in_->ring.get(k);
+      const AirframeSample* a = airframe_in_->ring.get(k);
+      if (!c || !a) break;
+      publish_state_before(k);
+      rotor_->step(*c, *a, k, t, dt, rotor_out_);
+      if (!all_finite(rotor_out_.loads)) throw DivergedError(k, t, "the rotor's loads are");
+      loads_out_->write(rotor_out_.loads, run_id_);  // the critical path: publish loads first
+      to_idl(rotor_out_.state, run_id_, rotor_state_msg_out_);
+      rotor_state_w_->write(rotor_state_msg_out_);
+      if (!rotor_out_.blade_loads.empty()) {
+        to_idl(rotor_out_.blade_loads, run_id_, blade_msg_out_);
+        blade_w_->write(blade_msg_out_);
+      }
+    } else {
+      const ControlSample* c = controls_in_->ring.get(k);
+      const RotorLoadsSample* l = loads_in_->ring.get(k);
+      if (!c || !l) break;
+      publish_state_before(k);
+      current_airframe_ = airframe_->step(*c, *l, k, t, dt);
+      if (!all_finite(current_airframe_)) throw DivergedError(k, t, "the airframe's state is");
+      airframe_out_->write(current_airframe_, run_id_);
+    }
+    status_.set_step(
+        k, t, std::chrono::duration<double, std::micro>(SteadyClock::now() - t_start).count());
+    ++next_k_;
+    progress = true;
+  }
+  return progress;
+}
+
+void RoleLoop::take_pilot_input(SteadyClock::time_point now) {
+  PilotSample p;
+  while (pilot_r_->take(pilot_msg_)) {
+    from_idl(pilot_msg_, p);
+    const std::string problem = pilot_sample_problem(p);
+    if (!problem.empty()) {
+      count_rejected();
+      if (rejected_ <= 3 || rejected_ % 1000 == 0)
+        spdlog::warn("rejected pilot input #{} from '{}' (sequence {}): {}", rejected_,
+                     pilot_msg_.source().c_str(), p.sequence, problem);
+      continue;
+    }
+    if (pilot_msg_.source() != pilot_source_) {
+      pilot_source_ = pilot_msg_.source();
+      spdlog::info("flying the pilot input of '{}'", pilot_source_);
+    }
+    controls_->set_pilot(p);
+    last_pilot_at_ = now;
+    have_pilot_ = true;
+  }
+  const bool stale = have_pilot_ && std::chrono::duration<double>(now - last_pilot_at_).count() >
+                                        scenario_.stale_input_s;
+  const char* note = !have_pilot_ ? kNoPilotYet : stale ? kPilotStale : "";
+  if (note != pilot_note_) {
+    if (note == kPilotStale)
+      spdlog::warn("no pilot input for {} s at step {}: holding the last", scenario_.stale_input_s,
+                   next_k_);
+    else if (note[0] == 0)
+      spdlog::info("pilot input live at step {}", next_k_);
+    status_.set_note(note);
+    pilot_note_ = note;
+  }
+}
+
+std::string RoleLoop::missing_input() const {
+  if (role_ == Role::kControls)
+    return airframe_in_ && !airframe_in_->ring.get(next_k_) ? "airframe state " : "";
+  std::string what;
+  if (!controls_in_->ring.get(next_k_)) what += "controls ";
+  if (role_ == Role::kRotor && !airframe_in_->ring.get(next_k_)) what += "airframe state ";
+  if (role_ == Role::kAirframe && !loads_in_->ring.get(next_k_)) what += "rotor loads ";
+  return what;
+}
+
+std::chrono::microseconds RoleLoop::request_missing() {
+  const std::chrono::microseconds idle = std::chrono::milliseconds(50);
+  if (next_k_ > grant_until_ || next_k_ >= n_steps_ || grant_until_ < 0) return idle;
+  const auto now = SteadyClock::now();
+  std::chrono::microseconds sleep = idle;
+  auto check = [&](auto& port, bool have, bool others_present, SteadyClock::time_point due) {
+    if (have) return;
+    const bool gap = port.latest > next_k_;
+    if (others_present && port.blocked_step != next_k_) {
+      port.blocked_step = next_k_;
+      port.blocked_since = std::max(now, due);
+    }
+    const bool overdue = port.blocked_step == next_k_ && now - port.blocked_since >= kRepairAfter;
+    const bool again = port.requested_step != next_k_ || now - port.requested_at >= kRepairAfter;
+    if ((gap || overdue) && again) {
+      request_msg_.run_id(run_id_);
+      request_msg_.topic(port.topic);
+      request_msg_.step(next_k_);
+      request_msg_.requester(name_);
+      request_w_->write(request_msg_);
+      if (port.requested_step != next_k_)
+        spdlog::warn("{} of step {} missing ({}): asked its writer again", port.topic, next_k_,
+                     gap ? "a later step arrived first" : "overdue");
+      port.requested_step = next_k_;
+      port.requested_at = now;
+    }
+    sleep = std::min(sleep, std::chrono::duration_cast<std::chrono::microseconds>(kRepairAfter));
+  };
+  if (role_ == Role::kControls) {
+    // Paced: the next step is released at its slot. With SCAS the airframe state of the step
+    // is an input too, due from then on.
+    const bool slot_come = !paced_ || now >= slot_start(next_k_);
+    if (paced_ && !slot_come)
+      sleep = std::chrono::duration_cast<std::chrono::microseconds>(slot_start(next_k_) - now);
+    if (airframe_in_)
+      check(*airframe_in_, airframe_in_->ring.get(next_k_) != nullptr, slot_come,
+            paced_ ? slot_start(next_k_) : SteadyClock::time_point{});
+    return sleep;
+  }
+  const bool have_controls = controls_in_->ring.get(next_k_) != nullptr;
+  const bool have_other = role_ == Role::kRotor ? airframe_in_->ring.get(next_k_) != nullptr
+                                                : loads_in_->ring.get(next_k_) != nullptr;
+  // Controls in a paced run are due at their slot, not before.
+  check(*controls_in_, have_controls, have_other,
+        paced_ ? slot_start(next_k_) : SteadyClock::time_point{});
+  if (role_ == Role::kRotor)
+    check(*airframe_in_, have_other, have_controls, SteadyClock::time_point{});
+  else
+    check(*loads_in_, have_other, have_controls, SteadyClock::time_point{});
+  return sleep;
+}
+
+void RoleLoop::answer_requests() {
+  while (request_r_->take(request_in_)) {
+    if (std::string_view(request_in_.run_id().c_str()) != run_id_) continue;
+    const std::string_view t(request_in_.topic().c_str());
+    bool answered = false;
+    if (controls_out_ && t == controls_out_->topic)
+      answered = controls_out_->answer(request_in_.step(), run_id_);
+    else if (airframe_out_ && t == airframe_out_->topic)
+      answered = airframe_out_->answer(request_in_.step(), run_id_);
+    else if (loads_out_ && t == loads_out_->topic)
+      answered = loads_out_->answer(request_in_.step(), run_id_);
+    else
+      continue;  // another service's topic (or our own request)
+    if (answered)
+      spdlog::info("re-sent {} of step {} to {}", t, request_in_.step(),
+                   request_in_.requester().c_str());
+  }
+}
+
+void RoleLoop::on_critical_input() {
+  std::unique_lock<std::mutex> lk(step_mutex_, std::try_to_lock);
+  if (!lk.owns_lock()) {
+    critical_guard_.set_trigger_value(true);
+    return;
+  }
+  if (!listening_ || listener_failure_) return;
+  try {
+    drain_inputs();
+    if (compute()) last_progress_ = SteadyClock::now();
+    // A gap seen here is asked for at once; the blocked-since time is taken at the arrival.
+    const auto sleep = request_missing();
+    // The loop sleeps until loop_wakes_at_; wake it now if it must look sooner (the controls
+    // with SCAS: a late airframe state released a step here, and the next step's slot comes
+    // before the loop's 20 ms repair timeout would end).
+    if (SteadyClock::now() + sleep < loop_wakes_at_) critical_guard_.set_trigger_value(true);
+  } catch (...) {
+    listener_failure_ = std::current_exception();
+  }
+}
+
+int RoleLoop::step_loop() {
+  bool running = false;
+  // A service gives up by itself only well after the supervisor should have acted.
+  // With restarts, the supervisor may wait up to configure_s twice for a replacement and for
+  // every service to roll back.
+  const double own_deadline_s = scenario_.deadlines.step_s + scenario_.deadlines.liveliness_s +
+                                2.0 + (restart_on_ ? 2 * scenario_.deadlines.configure_s : 0.0);
+  {
+    std::lock_guard<std::mutex> lk(step_mutex_);
+    last_progress_ = SteadyClock::now();
+  }
+  CriticalInputScope critical(*this);
+  std::chrono::microseconds sleep = std::chrono::milliseconds(50);
+  while (!g_stop_requested) {
+    wait_once(sleep);
+    std::lock_guard<std::mutex> lk(step_mutex_);
+    critical_guard_.set_trigger_value(false);  // what it announced is drained below
+    if (listener_failure_) std::rethrow_exception(listener_failure_);
+    peers_.poll();
+    if (const auto rc = take_grants()) return *rc;
+    if (!running && grant_until_ >= 0) {
+      running = true;
+      status_.set_state(heliflex::SERVICE_RUNNING);
+      if (pilot_r_) status_.set_note(pilot_note_);
+    }
+    answer_requests();
+    drain_inputs();
+    if (compute()) {
+      last_progress_ = SteadyClock::now();
+    } else if (restart_on_) {
+      // A rollback comes only while this service waits (another service died), never on a
+      // turn that computed a step: no look at its reader on the step's path.
+      if (const auto rc = take_rollback()) return *rc;
+    }
+    sleep = request_missing();
+    loop_wakes_at_ = SteadyClock::now() + sleep;
+    if (const auto rc = supervisor_lost(false)) return *rc;
+    const bool waiting = next_k_ <= grant_until_ && next_k_ < n_steps_;
+    if (!waiting) last_progress_ = SteadyClock::now();
+    const double stalled =
+        std::chrono::duration<double>(SteadyClock::now() - last_progress_).count();
+    if (stalled > own_deadline_s) {
+      const std::string why = "no " + missing_input() + "for step " + std::to_string(next_k_) +
+                              " within " + std::to_string(own_deadline_s) + " s";
+      status_.set_state(heliflex::SERVICE_ERROR, why);
+      return finish(exit_code::kPeerFault, why);
+    }
+  }
+  status_.set_state(heliflex::SERVICE_ERROR, "stopped by signal");
+  return finish(exit_code::kSignal, "stopped by signal");
+}
+
+void RoleLoop::flush_writers() {
+  const auto until = SteadyClock::now() + std::chrono::seconds(2);
+  const auto slice = 0.02;  // s
+  const long long last = n_steps_ - 1;
+  auto all_acked = [&] {
+    bool all = true;
+    if (controls_out_) all = controls_out_->writer.wait_acked(0.0) && all;
+    if (loads_out_) all = loads_out_->writer.wait_acked(0.0) && all;
+    if (airframe_out_) all = airframe_out_->writer.wait_acked(0.0) && all;
+    if (rotor_state_w_) all = rotor_state_w_->wait_acked(0.0) && all;
+    if (blade_w_) all = blade_w_->wait_acked(0.0) && all;
+    return all;
+  };
+  auto observers_have_all = [&] {
+    for (const auto& [name, p] : peers_.observers())
+      if (p.run_id == run_id_ && p.step < last && p.alive(0.5)) return false;
+    return true;
+  };
+  while (!all_acked()) {
+    peers_.poll();
+    if (observers_have_all()) return;
+    if (SteadyClock::now() > until) {
+      spdlog::warn("not every reader acknowledged the last samples within 2 s");
+      return;
+    }
+    std::this_thread::sleep_for(std::chrono::duration<double>(slice));
+  }
+}
+
+}  // namespace heliflex::dds::role_shell

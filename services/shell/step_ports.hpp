@@ -1,0 +1,140 @@
+// The role shell's step inputs and outputs (docs/DESIGN.md §3 "Step inputs"): the best-effort
+// reader on the step's path with its reliable repair twin, the writer with the history that
+// answers re-requests, and the test hook that drops inputs.
+#pragma once
+
+#include <spdlog/spdlog.h>
+
+#include <array>
+#include <chrono>
+#include <cstdint>
+#include <cstring>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "heliflex/dds/convert.hpp"
+#include "heliflex/dds/node.hpp"
+#include "heliflex/messages.hpp"
+
+namespace heliflex::dds::role_shell {
+
+// Samples of one input topic, indexed by step (the window is at most 64 steps).
+template <class S>
+class StepRing {
+ public:
+  // repaired: the sample came through a re-request (a late original of it is expected).
+  void put(const S& s, bool repaired = false) {
+    const std::size_t i = static_cast<std::size_t>(s.step) % ring_.size();
+    ring_[i] = s;
+    repaired_[i] = repaired;
+  }
+  const S* get(std::int64_t step) const {
+    const auto& slot = ring_[static_cast<std::size_t>(step) % ring_.size()];
+    return slot.step == step ? &slot : nullptr;
+  }
+  bool repaired(std::int64_t step) const {
+    return get(step) && repaired_[static_cast<std::size_t>(step) % ring_.size()];
+  }
+  void clear() {
+    for (auto& s : ring_) s.step = -1;
+  }
+
+ private:
+  std::array<S, 512> ring_{};
+  std::array<bool, 512> repaired_{};
+};
+
+// A step input (ControlInputs, AirframeState, RotorLoads) as its consumer sees it: the
+// best-effort reader on the step's path, the reliable repair twin that answers re-requests, the
+// samples by step, and what gap detection and re-requests need.
+template <class S, class Msg, class PST>
+struct InputPort {
+  using Sample = S;
+  InputPort(Node& n, const char* t, const char* repair_topic)
+      : topic(t),
+        reader(n, t, QosClass::kData, /*best_effort=*/true),
+        repair(n, repair_topic, QosClass::kRepair) {
+    ring.clear();
+  }
+  const char* topic;
+  Reader<Msg, PST> reader;
+  Reader<Msg, PST> repair;
+  StepRing<S> ring;
+  Msg msg;
+  std::int64_t latest = -1;          // highest step seen on the best-effort path (this run)
+  std::int64_t requested_step = -1;  // last step re-requested, and when
+  SteadyClock::time_point requested_at{};
+  std::int64_t blocked_step = -1;  // step for which this port alone was missing, since when
+  SteadyClock::time_point blocked_since{};
+};
+
+// A step output as its producer keeps it: the writer, the repair twin, the samples it wrote by
+// step (so that a re-request within the last 512 steps can be answered).
+template <class S, class Msg, class PST>
+struct OutputPort {
+  OutputPort(Node& n, const char* t, const char* repair_topic)
+      : topic(t), writer(n, t, QosClass::kData), repair(n, repair_topic, QosClass::kRepair) {
+    history.clear();
+  }
+  void write(const S& s, const std::string& run_id) {
+    history.put(s);
+    to_idl(s, run_id, msg);
+    const int rc = writer.write_code(msg);
+    if (rc != 0 && ++failed_writes <= 3)
+      spdlog::error("{}: write of step {} failed, code {} (readers get it on request)", topic,
+                    s.step, rc);
+  }
+  // Answers a re-request from the history; false if step `k` was not computed (yet).
+  bool answer(std::int64_t k, const std::string& run_id) {
+    const S* s = history.get(k);
+    if (!s) return false;
+    to_idl(*s, run_id, msg);
+    repair.write(msg);
+    return true;
+  }
+  const char* topic;
+  Writer<Msg, PST> writer;
+  Writer<Msg, PST> repair;
+  StepRing<S> history;
+  Msg msg;
+  long long failed_writes = 0;
+};
+
+using ControlsIn =
+    InputPort<ControlSample, heliflex::ControlInputs, heliflex::ControlInputsPubSubType>;
+using AirframeIn =
+    InputPort<AirframeSample, heliflex::AirframeState, heliflex::AirframeStatePubSubType>;
+using LoadsIn = InputPort<RotorLoadsSample, heliflex::RotorLoads, heliflex::RotorLoadsPubSubType>;
+using ControlsOut =
+    OutputPort<ControlSample, heliflex::ControlInputs, heliflex::ControlInputsPubSubType>;
+using AirframeOut =
+    OutputPort<AirframeSample, heliflex::AirframeState, heliflex::AirframeStatePubSubType>;
+using LoadsOut = OutputPort<RotorLoadsSample, heliflex::RotorLoads, heliflex::RotorLoadsPubSubType>;
+
+// A step input is re-requested when a later step of its topic arrived first (at once), or when
+// it alone has been missing this long (its writer may still be computing: a request for a step
+// not yet computed is ignored), then again every kRepairAfter until it arrives. Not shorter:
+// with 3 ms, the 1.5-3 ms hops of a secure run were asked for again all the time, and the
+// repair traffic slowed the run and its monitor further (Secure.OutsidersCannotReadOrInject,
+// 2026-12-16). A sample lost on the cycle itself costs this much lateness.
+constexpr auto kRepairAfter = std::chrono::milliseconds(20);
+
+// --fault-drop-input: the named step inputs are discarded on arrival, as if the best-effort path
+// had lost them (test hook; the repair path must recover them).
+struct FaultDrops {
+  std::vector<std::pair<std::string, std::int64_t>> drops;  // topic short name, step
+  bool take(const char* topic, std::int64_t step) {
+    const char* shortname = std::strrchr(topic, '/');
+    shortname = shortname ? shortname + 1 : topic;
+    for (auto it = drops.begin(); it != drops.end(); ++it) {
+      if (it->second == step && it->first == shortname) {
+        drops.erase(it);
+        return true;
+      }
+    }
+    return false;
+  }
+};
+
+}  // namespace heliflex::dds::role_shell
