@@ -12,5 +12,11 @@ bool all_finite(const AirframeSample& a) {
 bool all_finite(const RotorLoadsSample& l) {
   return fields_finite(l);
 }
+bool all_finite(const RotorStateSample& s) {
+  return fields_finite(s);
+}
+bool all_finite(const BladeLoadsSample& b) {
+  return fields_finite(b);
+}
 
 }  // namespace heliflex

@@ -51,18 +51,6 @@ std::string in_dir(const std::string& dir, const std::string& name) {
   std::filesystem::create_directories(dir);
   return (std::filesystem::path(dir) / name).string();
 }
-template <class Values>
-void put(std::vector<double>& row, const Values& values) {
-  row.insert(row.end(), std::begin(values), std::end(values));
-}
-void put(std::vector<double>& row, double x) {
-  row.push_back(x);
-}
-void start(std::vector<double>& row, std::int64_t step, double t) {
-  row.clear();
-  row.push_back(static_cast<double>(step));
-  row.push_back(t);
-}
 }  // namespace
 
 void parse_record_rate(const std::string& spec, const std::string& option, RecordRates& r) {
@@ -178,46 +166,19 @@ void Recorder::rotor_loads(const RotorLoadsSample& l) {
   loads_.row(row_);
 }
 
+// The rotor state's and a blade's columns depend on the model (inflow and modal states, blade
+// stations): the header comes from the first sample's field list.
 void Recorder::rotor_state(const RotorStateSample& s) {
   if (s.step % rates_.rotor_state != 0) return;
-  if (!rotor_state_.header_written()) {
-    std::string h =
-        "step,t[s],azimuth[rad],omega[rad/s],beta0[rad],beta1c[rad],beta1s[rad],zeta0[rad],"
-        "zeta1c[rad],zeta1s[rad],theta_el0[rad],theta_el1c[rad],theta_el1s[rad],CT,power[W]";
-    for (std::size_t i = 0; i < s.inflow_states.size(); ++i) h += fmt::format(",inflow_{}", i);
-    for (std::size_t i = 0; i < s.modal_states.size(); ++i) h += fmt::format(",modal_{}", i);
-    rotor_state_.header(h);
-  }
-  start(row_, s.step, s.t);
-  put(row_, s.azimuth);
-  put(row_, s.omega);
-  put(row_, s.multiblade);
-  put(row_, s.torsion_mbc);
-  put(row_, s.thrust_coefficient);
-  put(row_, s.power);
-  put(row_, s.inflow_states);
-  put(row_, s.modal_states);
+  if (!rotor_state_.header_written()) rotor_state_.header(csv_header(s), integer_columns(s));
+  csv_values(s, row_);
   rotor_state_.row(row_);
 }
 
 void Recorder::blade_loads(const BladeLoadsSample& b) {
   if (b.step % rates_.blade_loads != 0) return;
-  if (!blade_loads_.header_written()) {
-    std::string h = "step,t[s],blade,azimuth[rad]";
-    for (std::size_t i = 0; i < b.stations.size(); ++i) {
-      h += fmt::format(",r{0}[r/R],flap{0}[Nm],lag{0}[Nm],torsion{0}[Nm]", i);
-    }
-    blade_loads_.header(h, {0, 2});
-  }
-  start(row_, b.step, b.t);
-  put(row_, static_cast<double>(b.blade));
-  put(row_, b.azimuth);
-  for (std::size_t i = 0; i < b.stations.size(); ++i) {
-    put(row_, b.stations[i]);
-    put(row_, b.flap_moment[i]);
-    put(row_, b.lag_moment[i]);
-    put(row_, b.torsion_moment[i]);
-  }
+  if (!blade_loads_.header_written()) blade_loads_.header(csv_header(b), integer_columns(b));
+  csv_values(b, row_);
   blade_loads_.row(row_);
 }
 

@@ -1,5 +1,6 @@
-// One field list per message (issue 16, item 6). The step inputs (ControlSample,
-// AirframeSample, RotorLoadsSample in messages.hpp) list their fields once, in the IDL's order:
+// One field list per message (issue 16, item 6). The recorded messages (ControlSample,
+// AirframeSample, RotorLoadsSample, RotorStateSample, BladeLoadsSample in messages.hpp) list
+// their fields once, in the IDL's order:
 //
 //   template <class V, class S> static void fields(V& v, S& s) {
 //     v("step", s.step, Columns{"step", ""});
@@ -8,15 +9,19 @@
 //   }
 //
 // with each field's name (the IDL member's), the member, and its CSV columns (one name per
-// value, comma-separated) and unit. That one list feeds the checkpoint archive (state_archive.hpp
-// ignores the columns), the finiteness check of a received sample, the CSV and HDF5 columns and
+// value, comma-separated) and unit. That one list feeds the checkpoint archive of the step
+// inputs (state_archive.hpp ignores the columns), the finiteness check of a received sample, the CSV and HDF5 columns and
 // rows of the recorder, and the reading of a recorded row. The conversions to and from the IDL
 // types (services/shell/convert.cpp) are written out, and a test fills every field of the list
 // with its own value and checks that they survive the round trip.
-// RotorStateSample and BladeLoadsSample have variable column counts and keep their own lists in
-// the recorder.
+// RotorStateSample and BladeLoadsSample have fields whose length the model sets (the inflow
+// and modal states; the blade stations): their columns are named with "{}" for the index
+// ("inflow_{}" gives inflow_0, inflow_1, ...), and their headers come from a sized sample. A
+// blade's stations are interleaved, one group of columns per station (`Interleaved`), each
+// name with its own unit (`unit` lists one per name, comma-separated).
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <concepts>
@@ -24,14 +29,25 @@
 #include <cstdint>
 #include <string>
 #include <string_view>
+#include <type_traits>
 #include <vector>
 
 namespace heliflex {
 
-// A field's CSV columns: one name per value (comma-separated) and their unit ("": none).
+// A field's CSV columns: one name per value (comma-separated; "{}" in a name stands for the
+// index of a variable-length field's value) and their unit ("": none): one for all the names,
+// or one per name (comma-separated).
 struct Columns {
   const char* names;
   const char* unit;
+};
+
+// N sequences of equal length whose values are recorded station by station: a[0][0], a[1][0],
+// ..., a[N-1][0], a[0][1], ... (a blade's radii and moments). V is std::vector<double>, const
+// or not.
+template <class V, std::size_t N>
+struct Interleaved {
+  std::array<V*, N> seqs;
 };
 
 namespace detail {
@@ -41,6 +57,17 @@ inline void values_of(std::int64_t x, std::vector<double>& out) {
 }
 inline void values_of(double x, std::vector<double>& out) {
   out.push_back(x);
+}
+inline void values_of(int x, std::vector<double>& out) {
+  out.push_back(static_cast<double>(x));
+}
+inline void values_of(const std::vector<double>& x, std::vector<double>& out) {
+  out.insert(out.end(), x.begin(), x.end());
+}
+template <class V, std::size_t N>
+void values_of(const Interleaved<V, N>& x, std::vector<double>& out) {
+  for (std::size_t i = 0; i < x.seqs[0]->size(); ++i)
+    for (const V* s : x.seqs) out.push_back((*s)[i]);
 }
 template <std::size_t N>
 void values_of(const std::array<double, N>& x, std::vector<double>& out) {
@@ -52,6 +79,20 @@ inline std::size_t count_of(std::int64_t) {
 inline std::size_t count_of(double) {
   return 1;
 }
+inline std::size_t count_of(int) {
+  return 1;
+}
+inline std::size_t count_of(const std::vector<double>& x) {
+  return x.size();
+}
+template <class V, std::size_t N>
+std::size_t count_of(const Interleaved<V, N>& x) {
+  return N * x.seqs[0]->size();
+}
+// Whether a value is an integer column (recorded without a fraction; HDF5 integers).
+template <class T>
+constexpr bool is_integer_field =
+    std::is_same_v<std::remove_cv_t<T>, std::int64_t> || std::is_same_v<std::remove_cv_t<T>, int>;
 template <std::size_t N>
 std::size_t count_of(const std::array<double, N>&) {
   return N;
@@ -59,8 +100,22 @@ std::size_t count_of(const std::array<double, N>&) {
 inline bool finite(std::int64_t) {
   return true;
 }
+inline bool finite(int) {
+  return true;
+}
 inline bool finite(double x) {
   return std::isfinite(x);
+}
+inline bool finite(const std::vector<double>& x) {
+  for (double v : x)
+    if (!std::isfinite(v)) return false;
+  return true;
+}
+template <class V, std::size_t N>
+bool finite(const Interleaved<V, N>& x) {
+  for (const V* s : x.seqs)
+    if (!finite(*s)) return false;
+  return true;
 }
 template <std::size_t N>
 bool finite(const std::array<double, N>& x) {
@@ -71,8 +126,55 @@ bool finite(const std::array<double, N>& x) {
 inline void assign(std::int64_t& x, const double* v) {
   x = static_cast<std::int64_t>(v[0]);
 }
+inline void assign(int& x, const double* v) {
+  x = static_cast<int>(v[0]);
+}
 inline void assign(double& x, const double* v) {
   x = v[0];
+}
+inline void assign(std::vector<double>& x, const double* v) {  // x is sized
+  for (std::size_t i = 0; i < x.size(); ++i) x[i] = v[i];
+}
+template <std::size_t N>
+void assign(Interleaved<std::vector<double>, N>& x, const double* v) {
+  for (std::size_t i = 0; i < x.seqs[0]->size(); ++i)
+    for (std::size_t j = 0; j < N; ++j) (*x.seqs[j])[i] = v[i * N + j];
+}
+// The i-th of a comma-separated list ("" past its end).
+inline std::string_view nth(std::string_view list, std::size_t i) {
+  for (; i > 0; --i) {
+    const auto comma = list.find(',');
+    if (comma == std::string_view::npos) return {};
+    list.remove_prefix(comma + 1);
+  }
+  return list.substr(0, list.find(','));
+}
+inline std::size_t list_size(std::string_view list) {
+  return list.empty() ? 0 : 1 + static_cast<std::size_t>(std::count(list.begin(), list.end(), ','));
+}
+// Appends a field's column names for `count` values: its names in turn, "{}" replaced by the
+// value's index among those of the same name.
+inline void append_columns(std::string& h, const Columns& c, std::size_t count) {
+  const std::string_view names(c.names), units(c.unit);
+  const std::size_t n_names = list_size(names), n_units = list_size(units);
+  for (std::size_t k = 0; k < count; ++k) {
+    const std::string_view name = nth(names, k % n_names);
+    const std::string_view unit = n_units > 1 ? nth(units, k % n_names) : units;
+    if (!h.empty()) h += ',';
+    const auto brace = name.find("{}");
+    if (brace == std::string_view::npos) {
+      h += name;
+    } else {
+      h += name.substr(0, brace);
+      h += std::to_string(k / n_names);
+      h += name.substr(brace + 2);
+    }
+    if (!unit.empty()) {
+      h += '[';
+      h += unit;
+      h += ']';
+    }
+  }
 }
 template <std::size_t N>
 void assign(std::array<double, N>& x, const double* v) {
@@ -93,23 +195,33 @@ concept MessageFields = requires(S& s, detail::NullVisitor& v) {
   S::fields(v, s);
 };
 
-// The CSV header: every column as name[unit] (name alone without a unit), comma-separated.
+// The CSV header of the sample `s` (its variable-length fields as sized): every column as
+// name[unit] (name alone without a unit), comma-separated.
 template <MessageFields S>
-std::string csv_header() {
+std::string csv_header(const S& s) {
   std::string h;
-  S s{};
-  auto visit = [&h](std::string_view, const auto&, const Columns& c) {
-    std::string_view names(c.names);
-    while (!names.empty()) {
-      const auto comma = names.find(',');
-      if (!h.empty()) h += ',';
-      h += names.substr(0, comma);
-      if (*c.unit) h += std::string("[") + c.unit + "]";
-      names = comma == std::string_view::npos ? std::string_view() : names.substr(comma + 1);
-    }
+  auto visit = [&h](std::string_view, const auto& x, const Columns& c) {
+    detail::append_columns(h, c, detail::count_of(x));
   };
   S::fields(visit, s);
   return h;
+}
+template <MessageFields S>
+std::string csv_header() {
+  return csv_header(S{});
+}
+
+// The integer columns' indices (recorded without a fraction; HDF5 integers).
+template <MessageFields S>
+std::vector<std::size_t> integer_columns(const S& s) {
+  std::vector<std::size_t> out;
+  std::size_t at = 0;
+  auto visit = [&](std::string_view, const auto& x, const Columns&) {
+    if constexpr (detail::is_integer_field<std::remove_cvref_t<decltype(x)>>) out.push_back(at);
+    at += detail::count_of(x);
+  };
+  S::fields(visit, s);
+  return out;
 }
 
 // The row's values in column order (cleared first; no allocation once `row` has grown).
@@ -122,14 +234,17 @@ void csv_values(const S& s, std::vector<double>& row) {
   S::fields(visit, s);
 }
 
-// The number of columns.
+// The number of columns of the sample `s` (its variable-length fields as sized).
 template <MessageFields S>
-std::size_t column_count() {
+std::size_t csv_values_count(const S& s) {
   std::size_t n = 0;
-  S s{};
   auto visit = [&n](std::string_view, const auto& x, const Columns&) { n += detail::count_of(x); };
   S::fields(visit, s);
   return n;
+}
+template <MessageFields S>
+std::size_t column_count() {
+  return csv_values_count(S{});
 }
 
 // Every value finite (the integer fields always are).
@@ -143,16 +258,20 @@ bool fields_finite(const S& s) {
   return ok;
 }
 
-// The sample whose row this is (values in column order, column_count<S>() of them).
+// The sample `s` (its variable-length fields sized) from its row (values in column order).
 template <MessageFields S>
-S from_csv_values(const double* row) {
-  S s{};
+void from_csv_values(const double* row, S& s) {
   std::size_t at = 0;
   auto visit = [&](std::string_view, auto& x, const Columns&) {
     detail::assign(x, row + at);
     at += detail::count_of(x);
   };
   S::fields(visit, s);
+}
+template <MessageFields S>
+S from_csv_values(const double* row) {
+  S s{};
+  from_csv_values(row, s);
   return s;
 }
 

@@ -6,6 +6,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <type_traits>
 #include <vector>
 
 #include "heliflex/message_fields.hpp"
@@ -109,6 +110,20 @@ struct RotorStateSample {
   double power = 0;                   // W
   std::vector<double> inflow_states;  // sized once at configuration
   std::vector<double> modal_states;   // generalized coordinates (verification: x2, v2)
+  bool operator==(const RotorStateSample&) const = default;
+  template <class V, class S>  // the one field list (message_fields.hpp)
+  static void fields(V& v, S& s) {
+    v("step", s.step, Columns{"step", ""});
+    v("t", s.t, Columns{"t", "s"});
+    v("azimuth", s.azimuth, Columns{"azimuth", "rad"});
+    v("omega", s.omega, Columns{"omega", "rad/s"});
+    v("multiblade", s.multiblade, Columns{"beta0,beta1c,beta1s,zeta0,zeta1c,zeta1s", "rad"});
+    v("torsion_mbc", s.torsion_mbc, Columns{"theta_el0,theta_el1c,theta_el1s", "rad"});
+    v("thrust_coefficient", s.thrust_coefficient, Columns{"CT", ""});
+    v("power", s.power, Columns{"power", "W"});
+    v("inflow_states", s.inflow_states, Columns{"inflow_{}", ""});
+    v("modal_states", s.modal_states, Columns{"modal_{}", ""});
+  }
 };
 
 struct BladeLoadsSample {
@@ -120,6 +135,21 @@ struct BladeLoadsSample {
   std::vector<double> flap_moment;
   std::vector<double> lag_moment;
   std::vector<double> torsion_moment;
+  bool operator==(const BladeLoadsSample&) const = default;
+  // The one field list (message_fields.hpp). One blade of the BladeLoads topic, which carries
+  // all blades of a step in one sample (services/shell/convert.cpp); the recorder writes a row
+  // per blade, its stations' radius and moments interleaved.
+  template <class V, class S>
+  static void fields(V& v, S& s) {
+    using Seq =
+        std::conditional_t<std::is_const_v<S>, const std::vector<double>, std::vector<double>>;
+    v("step", s.step, Columns{"step", ""});
+    v("t", s.t, Columns{"t", "s"});
+    v("blade", s.blade, Columns{"blade", ""});
+    v("azimuth", s.azimuth, Columns{"azimuth", "rad"});
+    Interleaved<Seq, 4> stations{{&s.stations, &s.flap_moment, &s.lag_moment, &s.torsion_moment}};
+    v("stations", stations, Columns{"r{},flap{},lag{},torsion{}", "r/R,Nm,Nm,Nm"});
+  }
 };
 
 // The main rotor's aerodynamic power in one step, split (heliflex::rotor::AeroPower): induced
@@ -150,5 +180,7 @@ bool all_finite(const std::array<double, N>& a) {
 bool all_finite(const ControlSample& c);
 bool all_finite(const AirframeSample& a);
 bool all_finite(const RotorLoadsSample& l);
+bool all_finite(const RotorStateSample& s);
+bool all_finite(const BladeLoadsSample& b);
 
 }  // namespace heliflex

@@ -343,7 +343,7 @@ class Monitor {
     RotorStateSample rs;
     while (rotor_state_r_.take(rotor_state_msg_)) {
       from_idl(rotor_state_msg_, rs);
-      if (keep(rotor_state_msg_.run_id(), rs.step, true) &&
+      if (keep(rotor_state_msg_.run_id(), rs.step, all_finite(rs)) &&
           first_time(rs.step, last_rotor_state_)) {
         rec_->rotor_state(rs);
         last_rotor_state_ = std::max<long long>(last_rotor_state_, rs.step);
@@ -352,7 +352,10 @@ class Monitor {
     while (blade_r_.take(blade_msg_)) {
       from_idl(blade_msg_, blades_);
       // A sample whose moment sequences do not match Nb x S converts to no blades: rejected.
-      if (keep(blade_msg_.run_id(), blade_msg_.step(), !blades_.empty()) &&
+      const bool blades_ok =
+          !blades_.empty() && std::all_of(blades_.begin(), blades_.end(),
+                                          [](const BladeLoadsSample& b) { return all_finite(b); });
+      if (keep(blade_msg_.run_id(), blade_msg_.step(), blades_ok) &&
           first_time(blade_msg_.step(), last_blade_)) {
         for (const auto& b : blades_) rec_->blade_loads(b);
         last_blade_ = std::max<long long>(last_blade_, blade_msg_.step());

@@ -1,11 +1,12 @@
-// The one field list of each step input (heliflex/message_fields.hpp): the CSV columns it gives
-// are the recording format's (a public contract), every field of the list survives the IDL
-// conversions written out in services/shell/convert.cpp and a CSV row, and the finiteness
+// The one field list of each recorded message (heliflex/message_fields.hpp): the CSV columns it
+// gives are the recording format's (a public contract), every field of the list survives the
+// IDL conversions written out in services/shell/convert.cpp and a CSV row, and the finiteness
 // check of a received sample sees every value.
 #include "heliflex/message_fields.hpp"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <limits>
 
 #include "heliflex/dds/convert.hpp"
@@ -14,13 +15,31 @@
 namespace heliflex {
 namespace {
 
-// A sample whose every value is its own: step 7, then 0.25, 1.25, 2.25, ... in column order.
+// A sample whose every value is its own: step 7, then 0.25, 1.25, 2.25, ... in column order
+// (integer columns 1, 2, 3, ...); `sized` gives the variable-length fields their lengths.
 template <MessageFields S>
-S distinct() {
-  std::vector<double> v(column_count<S>());
+S distinct(S sized = S{}, double offset = 0) {
+  std::vector<double> v(csv_values_count(sized));
+  const auto ints = integer_columns(sized);
   v[0] = 7;
-  for (std::size_t i = 1; i < v.size(); ++i) v[i] = static_cast<double>(i) - 0.75;
-  return from_csv_values<S>(v.data());
+  for (std::size_t i = 1; i < v.size(); ++i)
+    v[i] = std::find(ints.begin(), ints.end(), i) != ints.end()
+               ? static_cast<double>(i)
+               : static_cast<double>(i) - 0.75 + offset;
+  from_csv_values(v.data(), sized);
+  return sized;
+}
+
+RotorStateSample sized_rotor_state() {
+  RotorStateSample s;
+  s.inflow_states.resize(3);
+  s.modal_states.resize(2);
+  return s;
+}
+BladeLoadsSample sized_blade() {
+  BladeLoadsSample b;
+  for (auto* v : {&b.stations, &b.flap_moment, &b.lag_moment, &b.torsion_moment}) v->resize(2);
+  return b;
 }
 
 TEST(MessageFields, CsvColumnsAreTheRecordingFormat) {
@@ -35,15 +54,26 @@ TEST(MessageFields, CsvColumnsAreTheRecordingFormat) {
             "step,t[s],Fx_fus[N],Fy_fus[N],Fz_fus[N],Mx_fus[Nm],My_fus[Nm],Mz_fus[Nm],Fx_O[N],"
             "Fy_O[N],Fz_O[N],Mx_O[Nm],My_O[Nm],Mz_O[Nm],thrust[N],torque[Nm],power[W]");
   EXPECT_EQ(column_count<AirframeSample>(), 24u);
+  EXPECT_EQ(csv_header(sized_rotor_state()),
+            "step,t[s],azimuth[rad],omega[rad/s],beta0[rad],beta1c[rad],beta1s[rad],zeta0[rad],"
+            "zeta1c[rad],zeta1s[rad],theta_el0[rad],theta_el1c[rad],theta_el1s[rad],CT,power[W],"
+            "inflow_0,inflow_1,inflow_2,modal_0,modal_1");
+  EXPECT_EQ(csv_header(sized_blade()),
+            "step,t[s],blade,azimuth[rad],r0[r/R],flap0[Nm],lag0[Nm],torsion0[Nm],r1[r/R],"
+            "flap1[Nm],lag1[Nm],torsion1[Nm]");
+  EXPECT_EQ(integer_columns(sized_blade()), (std::vector<std::size_t>{0, 2}));
+  EXPECT_EQ(integer_columns(sized_rotor_state()), (std::vector<std::size_t>{0}));
 }
 
 template <class S, class M>
-void expect_round_trips() {
-  const S s = distinct<S>();
+void expect_round_trips(S sized = S{}) {
+  const S s = distinct<S>(sized);
   std::vector<double> row;
   csv_values(s, row);
-  EXPECT_EQ(row.size(), column_count<S>());
-  EXPECT_EQ(from_csv_values<S>(row.data()), s);  // CSV row and back
+  EXPECT_EQ(row.size(), csv_values_count(sized));
+  S from_row = sized;
+  from_csv_values(row.data(), from_row);
+  EXPECT_EQ(from_row, s);  // CSV row and back
   M m;
   dds::to_idl(s, "run-1", m);
   S back;
@@ -56,17 +86,45 @@ TEST(MessageFields, EveryFieldSurvivesTheIdlConversionsAndACsvRow) {
   expect_round_trips<ControlSample, heliflex::ControlInputs>();
   expect_round_trips<AirframeSample, heliflex::AirframeState>();
   expect_round_trips<RotorLoadsSample, heliflex::RotorLoads>();
+  expect_round_trips<RotorStateSample, heliflex::RotorState>(sized_rotor_state());
+}
+
+// One BladeLoads sample carries every blade of a step, with their step, time and radii once.
+TEST(MessageFields, EveryBladeSurvivesTheBladeLoadsConversions) {
+  std::vector<BladeLoadsSample> blades;
+  for (int i = 0; i < 4; ++i) {
+    BladeLoadsSample b = distinct(sized_blade(), 100.0 * i);
+    b.t = blades.empty() ? b.t : blades.front().t;
+    b.stations = blades.empty() ? b.stations : blades.front().stations;
+    b.blade = i + 1;
+    blades.push_back(b);
+  }
+  heliflex::BladeLoads m;
+  dds::to_idl(blades, "run-1", m);
+  std::vector<BladeLoadsSample> back;
+  dds::from_idl(m, back);
+  EXPECT_EQ(back, blades);
+  std::vector<double> row;
+  csv_values(blades[2], row);
+  BladeLoadsSample from_row = sized_blade();
+  from_csv_values(row.data(), from_row);
+  EXPECT_EQ(from_row, blades[2]);
 }
 
 template <class S>
-void expect_each_value_checked() {
+void expect_each_value_checked(S sized = S{}) {
   std::vector<double> row;
-  csv_values(distinct<S>(), row);
-  EXPECT_TRUE(all_finite(from_csv_values<S>(row.data())));
-  for (std::size_t i = 1; i < row.size(); ++i) {  // column 0 is the step, an integer
+  csv_values(distinct<S>(sized), row);
+  S s = sized;
+  from_csv_values(row.data(), s);
+  EXPECT_TRUE(all_finite(s));
+  const auto ints = integer_columns(sized);
+  for (std::size_t i = 0; i < row.size(); ++i) {
+    if (std::find(ints.begin(), ints.end(), i) != ints.end()) continue;  // always finite
     std::vector<double> bad = row;
     bad[i] = std::numeric_limits<double>::quiet_NaN();
-    EXPECT_FALSE(all_finite(from_csv_values<S>(bad.data()))) << "column " << i;
+    from_csv_values(bad.data(), s);
+    EXPECT_FALSE(all_finite(s)) << "column " << i;
   }
 }
 
@@ -74,6 +132,8 @@ TEST(MessageFields, AllFiniteChecksEveryValue) {
   expect_each_value_checked<ControlSample>();
   expect_each_value_checked<AirframeSample>();
   expect_each_value_checked<RotorLoadsSample>();
+  expect_each_value_checked(sized_rotor_state());
+  expect_each_value_checked(sized_blade());
 }
 
 }  // namespace
