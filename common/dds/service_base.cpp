@@ -242,7 +242,8 @@ PeerTracker::PeerTracker(Node& node) : reader_(node, topic::kServiceStatus, QosC
 
 bool PeerTracker::poll() {
   bool any = false;
-  while (reader_.take(sample_)) {
+  eprosima::fastrtps::rtps::GuidPrefix_t from;
+  while (reader_.take(sample_, &from)) {
     any = true;
     // A process serves one run: once seen serving another, it is stale for good (its later
     // samples are ignored even if one came without a run id).
@@ -256,6 +257,8 @@ bool PeerTracker::poll() {
       continue;
     }
     const bool observer = sample_.service() == kObserverService;
+    if (!observer && !run_id_.empty() && sample_.run_id() == run_id_)
+      newest_participant_[sample_.service()] = from;
     PeerInfo& p = observer ? observers_[sample_.instance()] : peers_[sample_.service()];
     // A second process claiming this service is a duplicate from its second sample on: a lone
     // sample can be a leftover in a stale process's transient-local history (KeySafe, node.hpp),
@@ -292,6 +295,12 @@ void PeerTracker::forget(const std::string& service) {
   stale_instances_.insert(it->second.instance);
   // A replacement that claimed the service meanwhile becomes it with its next sample.
   peers_.erase(it);
+}
+
+const eprosima::fastrtps::rtps::GuidPrefix_t* PeerTracker::newest_participant(
+    const std::string& service) const {
+  auto it = newest_participant_.find(service);
+  return it == newest_participant_.end() ? nullptr : &it->second;
 }
 
 const PeerInfo* PeerTracker::find(const std::string& service) const {

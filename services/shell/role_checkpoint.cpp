@@ -2,6 +2,8 @@
 // (docs/DESIGN.md §7).
 #include <spdlog/spdlog.h>
 
+#include <thread>
+
 #include "heliflex/errors.hpp"
 #include "heliflex/run_checkpoint.hpp"
 #include "role_loop.hpp"
@@ -95,6 +97,36 @@ std::optional<int> RoleLoop::load_part(const heliflex::ModelState& m) {
   return std::nullopt;
 }
 
+void RoleLoop::wait_for_restarted_readers() {
+  const unsigned me = role_party(role_);
+  const auto reached = [&] {
+    peers_.poll();
+    for (const Role other : {Role::kRotor, Role::kAirframe, Role::kControls}) {
+      const unsigned them = role_party(other);
+      const auto* p = them == me ? nullptr : peers_.newest_participant(role_name(other));
+      if (!p) continue;
+      const auto reaches = [&](const auto& port) {
+        return !port || !takes_part(port->topic, them, Side::kReader, shape_) || port->reaches(*p);
+      };
+      if (!reaches(controls_out_) || !reaches(airframe_out_) || !reaches(loads_out_)) return false;
+    }
+    return true;
+  };
+  const auto start = SteadyClock::now();
+  const auto until = start + std::chrono::seconds(2);
+  while (!reached()) {
+    if (SteadyClock::now() > until || g_stop_requested) {
+      spdlog::warn(
+          "a restarted process's readers not found by this service's writers within "
+          "2 s: its first steps may wait for repairs");
+      return;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  const double waited = std::chrono::duration<double>(SteadyClock::now() - start).count();
+  if (waited > 0.001) spdlog::info("waited {:.3f} s for a restarted process's readers", waited);
+}
+
 std::optional<int> RoleLoop::take_rollback() {
   while (resume_r_->take(rollback_msg_)) {
     const heliflex::ModelState& m = rollback_msg_;
@@ -117,6 +149,7 @@ std::optional<int> RoleLoop::take_rollback() {
     if (airframe_out_) airframe_out_->history.clear();
     if (loads_out_) loads_out_->history.clear();
     spdlog::warn("rolled back from step {} to step {} (restart {})", next_k_, k, restarts_ + 1);
+    wait_for_restarted_readers();
     next_k_ = k;
     initial_published_ = false;  // the airframe publishes its state of step k again
     ++restarts_;

@@ -146,6 +146,12 @@ class RoleLoop {
   // computed again, bit for bit as before), and the status says so (ServiceStatus.restarts and
   // step k - 1: the supervisor's cue to grant from k).
   std::optional<int> take_rollback();
+  // After a rollback, before saying so: until this service's step-output writers (and their
+  // repair twins) have found the readers of every other service's newest process (a restarted
+  // one's), at most 2 s. Without it, the new process's first steps each waited for a repair
+  // (20 ms) while the writers had not yet discovered it; the dead process's readers stay
+  // matched until its lease ends, so match counts do not show it.
+  void wait_for_restarted_readers();
 
   std::optional<int> trim_loop();
 

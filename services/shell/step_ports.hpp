@@ -74,8 +74,17 @@ struct InputPort {
 template <class S, class Msg, class PST>
 struct OutputPort {
   OutputPort(Node& n, const char* t, const char* repair_topic)
-      : topic(t), writer(n, t, QosClass::kData), repair(n, repair_topic, QosClass::kRepair) {
+      : topic(t),
+        repair_topic(repair_topic),
+        writer(n, t, QosClass::kData),
+        repair(n, repair_topic, QosClass::kRepair) {
     history.clear();
+    writer.track_matches();  // which processes' readers each has found (a restart's, §7)
+    repair.track_matches();
+  }
+  // Both writers have found the readers of the participant `p`.
+  bool reaches(const eprosima::fastrtps::rtps::GuidPrefix_t& p) const {
+    return writer.matched_participant(p) && repair.matched_participant(p);
   }
   void write(const S& s, const std::string& run_id) {
     history.put(s);
@@ -94,6 +103,7 @@ struct OutputPort {
     return true;
   }
   const char* topic;
+  const char* repair_topic;
   Writer<Msg, PST> writer;
   Writer<Msg, PST> repair;
   StepRing<S> history;

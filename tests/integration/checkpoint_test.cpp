@@ -4,6 +4,8 @@
 // name with exit 2.
 #include <gtest/gtest.h>
 
+#include <iostream>
+
 #include <csignal>
 #include <filesystem>
 #include <fstream>
@@ -277,6 +279,9 @@ TEST_F(Restart, KilledRotorRejoinsAtTheLastCheckpointAndTheRecordingIsUndisturbe
   EXPECT_EQ(rep["restart_on_fault"], 1);
   ASSERT_EQ(rep["restarts"].size(), 1u) << rep.dump();
   const auto& x = rep["restarts"][0];
+  std::cout << "restart: " << x.dump() << "\nrepaired inputs:";
+  for (const auto& s : rep["services"]) std::cout << " " << s["name"] << " " << s["repaired_inputs"];
+  std::cout << "\n";
   EXPECT_EQ(x["service"], "rotor");
   EXPECT_EQ(x["rolled_back_to"], 1000) << x.dump();
   EXPECT_GT(x["step"].get<long long>(), 1000) << x.dump();
@@ -284,8 +289,10 @@ TEST_F(Restart, KilledRotorRejoinsAtTheLastCheckpointAndTheRecordingIsUndisturbe
   EXPECT_EQ(x["steps_repeated"], x["step"].get<long long>() - 1000);
   // Lost: at least the liveliness deadline (1 s) before the death was known. At most that, the
   // rejoin, and the repeated steps, each of which may wait for one repair (kRepairAfter, 20 ms)
-  // while the survivors' writers have not yet discovered the new rotor's readers: 1.5-1.7 s
-  // here alone, 12.7 s once in CI with a busy machine (CTR 8, 406 steps repeated at 28 ms).
+  // on a busy machine: 1.25-1.36 s here alone, 1.7-3.0 s beside two busy loops, 12.7 s once
+  // in CI with a busy machine (CTR 8, 406 steps repeated at 28 ms). (The survivors now wait,
+  // at most 2 s, until their writers have found the new rotor's readers before they say they
+  // have rolled back: wait_for_restarted_readers.)
   EXPECT_GT(x["lost_s"].get<double>(), 1.0) << x.dump();
   EXPECT_LT(x["lost_s"].get<double>(),
             1.0 + x["rejoin_s"].get<double>() + 0.03 * x["steps_repeated"].get<double>() + 2.0)

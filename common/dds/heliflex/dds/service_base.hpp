@@ -171,11 +171,17 @@ class PeerTracker {
   // Seconds since the last heartbeat of `service`; if it was never seen, seconds since
   // `never_seen_since` (the moment the caller started to expect it).
   double silence_s(const std::string& service, SteadyClock::time_point never_seen_since) const;
+  // The participant of the newest process that claimed `service` for this run (a restarted
+  // service's new process, once its status arrived, while find() still names the old one);
+  // nullptr if none was seen.
+  const eprosima::fastrtps::rtps::GuidPrefix_t* newest_participant(
+      const std::string& service) const;
 
  private:
   Reader<heliflex::ServiceStatus, heliflex::ServiceStatusPubSubType> reader_;
   std::map<std::string, PeerInfo> peers_, observers_;
   heliflex::ServiceStatus sample_;
+  std::map<std::string, eprosima::fastrtps::rtps::GuidPrefix_t> newest_participant_;
   std::string run_id_;
   std::set<std::string> stale_instances_;     // instances seen serving another run
   std::map<std::string, int> second_claims_;  // samples of an instance claiming a taken service
