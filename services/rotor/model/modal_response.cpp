@@ -1,5 +1,6 @@
 #include "heliflex/rotor/modal_response.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -25,17 +26,19 @@ std::array<double, 4> free_response(double w, double z, double t) {
 
 }  // namespace
 
-ModalResponse::ModalResponse(const Eigen::VectorXd& omega, const Eigen::VectorXd& zeta, double h)
-    : h_(h), omega_(omega), zeta_(zeta) {
+ModalResponse::ModalResponse(const Eigen::VectorXd& omega, const Eigen::VectorXd& zeta, double h) {
+  p_.h = h;
+  p_.omega = omega;
+  p_.zeta = zeta;
   const int n = size();
   if (zeta.size() != n) throw std::invalid_argument("ModalResponse: omega and zeta sizes differ");
   if (!(h > 0)) throw std::invalid_argument("ModalResponse: step must be > 0");
-  q_ = qd_ = tmp_q_ = tmp_qd_ = a_ = b_ = c_ = d_ = Eigen::VectorXd::Zero(n);
-  for (auto& hq : history_) hq = Eigen::VectorXd::Zero(n);
+  s_.q = s_.q_dot = w_.q = w_.q_dot = p_.a = p_.b = p_.c = p_.d = Eigen::VectorXd::Zero(n);
+  for (auto& hq : s_.history) hq = Eigen::VectorXd::Zero(n);
   for (int order = 0; order < 5; ++order)
     for (int j = 0; j < 5; ++j) {
-      wq_[order][j] = Eigen::VectorXd::Zero(n);
-      wv_[order][j] = Eigen::VectorXd::Zero(n);
+      p_.wq[order][j] = Eigen::VectorXd::Zero(n);
+      p_.wv[order][j] = Eigen::VectorXd::Zero(n);
     }
   std::vector<double> gx, gw;
   gauss_legendre(24, gx, gw);
@@ -44,10 +47,10 @@ ModalResponse::ModalResponse(const Eigen::VectorXd& omega, const Eigen::VectorXd
     if (w < 0 || z < 0 || z >= 1)
       throw std::invalid_argument("ModalResponse: need omega >= 0, 0 <= zeta < 1");
     const auto tr = free_response(w, z, h);
-    a_(i) = tr[0];
-    b_(i) = tr[1];
-    c_(i) = tr[2];
-    d_(i) = tr[3];
+    p_.a(i) = tr[0];
+    p_.b(i) = tr[1];
+    p_.c(i) = tr[2];
+    p_.d(i) = tr[3];
     // Weights: int_0^h g(h - s) L_j(s) ds with L_j the Lagrange basis on nodes s_j = -j h.
     for (int order = 0; order < 5; ++order) {
       for (int k = 0; k < 24; ++k) {
@@ -57,8 +60,8 @@ ModalResponse::ModalResponse(const Eigen::VectorXd& omega, const Eigen::VectorXd
           double L = 1;
           for (int m = 0; m <= order; ++m)
             if (m != j) L *= (s + m * h) / ((m - j) * h);
-          wq_[order][j](i) += ws * g[1] * L;
-          wv_[order][j](i) += ws * g[3] * L;
+          p_.wq[order][j](i) += ws * g[1] * L;
+          p_.wv[order][j](i) += ws * g[3] * L;
         }
       }
     }
@@ -66,9 +69,9 @@ ModalResponse::ModalResponse(const Eigen::VectorXd& omega, const Eigen::VectorXd
 }
 
 void ModalResponse::reset(const Eigen::VectorXd& q, const Eigen::VectorXd& q_dot) {
-  q_ = q;
-  qd_ = q_dot;
-  count_ = 0;
+  s_.q = q;
+  s_.q_dot = q_dot;
+  s_.count = 0;
 }
 
 void ModalResponse::set_state(const State& s) {
@@ -77,37 +80,33 @@ void ModalResponse::set_state(const State& s) {
             s.count <= 5;
   for (const auto& h : s.history) ok = ok && h.size() == n;
   if (!ok) throw std::invalid_argument("ModalResponse::set_state: state of another size");
-  q_ = s.q;
-  qd_ = s.q_dot;
-  history_ = s.history;
-  head_ = s.head;
-  count_ = s.count;
+  s_ = s;
 }
 
 void ModalResponse::prime_history(const std::vector<Eigen::VectorXd>& past) {
   const int n = std::min<int>(4, static_cast<int>(past.size()));
   // Oldest first, so that the ring ends with Q(t - h) as the newest entry.
   for (int j = n - 1; j >= 0; --j) {
-    head_ = (head_ + 1) % 5;
-    history_[static_cast<std::size_t>(head_)] = past[static_cast<std::size_t>(j)];
+    s_.head = (s_.head + 1) % 5;
+    s_.history[static_cast<std::size_t>(s_.head)] = past[static_cast<std::size_t>(j)];
   }
-  count_ = n;
+  s_.count = n;
 }
 
-void ModalResponse::advance(const Eigen::VectorXd& forcing) {
-  head_ = (head_ + 1) % 5;
-  history_[static_cast<std::size_t>(head_)] = forcing;
-  count_ = std::min(count_ + 1, 5);
-  const int order = count_ - 1;
-  tmp_q_ = a_.cwiseProduct(q_) + b_.cwiseProduct(qd_);
-  tmp_qd_ = c_.cwiseProduct(q_) + d_.cwiseProduct(qd_);
+void ModalResponse::advance(const Params& p, State& s, Scratch& w, const Eigen::VectorXd& forcing) {
+  s.head = (s.head + 1) % 5;
+  s.history[static_cast<std::size_t>(s.head)] = forcing;
+  s.count = std::min(s.count + 1, 5);
+  const int order = s.count - 1;
+  w.q = p.a.cwiseProduct(s.q) + p.b.cwiseProduct(s.q_dot);
+  w.q_dot = p.c.cwiseProduct(s.q) + p.d.cwiseProduct(s.q_dot);
   for (int j = 0; j <= order; ++j) {
-    const Eigen::VectorXd& Q = history_[static_cast<std::size_t>((head_ - j + 5) % 5)];
-    tmp_q_ += wq_[order][j].cwiseProduct(Q);
-    tmp_qd_ += wv_[order][j].cwiseProduct(Q);
+    const Eigen::VectorXd& Q = s.history[static_cast<std::size_t>((s.head - j + 5) % 5)];
+    w.q += p.wq[order][j].cwiseProduct(Q);
+    w.q_dot += p.wv[order][j].cwiseProduct(Q);
   }
-  q_.swap(tmp_q_);
-  qd_.swap(tmp_qd_);
+  s.q.swap(w.q);
+  s.q_dot.swap(w.q_dot);
 }
 
 }  // namespace heliflex::rotor

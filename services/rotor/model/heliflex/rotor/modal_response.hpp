@@ -18,21 +18,20 @@
 
 namespace heliflex::rotor {
 
+// Its parts as STYLE.md's model/data split has them: the parameters (`Params`, fixed once built:
+// the step, the modes and the integration weights), the state (`State`, a value: all that carries
+// from one step to the next) and the scratch of a step (`Scratch`). advance() is the pure step
+// of the state by the parameters; the class holds one of each for the stateful API.
 class ModalResponse {
  public:
-  // omega: natural frequency of each mode (rad/s, >= 0), zeta: modal damping ratio (< 1).
-  ModalResponse(const Eigen::VectorXd& omega, const Eigen::VectorXd& zeta, double h);
-  int size() const { return static_cast<int>(omega_.size()); }
-  // Sets the state (restarts the forcing history).
-  void reset(const Eigen::VectorXd& q, const Eigen::VectorXd& q_dot);
-  // Supplies forcing known from before the restart: past[0] = Q(t - h), past[1] = Q(t - 2h), ...
-  // (at most 4 used), so that the first steps are as accurate as the later ones.
-  void prime_history(const std::vector<Eigen::VectorXd>& past);
-  // Advances t -> t + h with forcing Q(t) (generalized force per unit generalized mass).
-  void advance(const Eigen::VectorXd& forcing);
-  const Eigen::VectorXd& q() const { return q_; }
-  const Eigen::VectorXd& q_dot() const { return qd_; }
-
+  struct Params {
+    double h = 0;
+    Eigen::VectorXd omega, zeta;
+    // Transition coefficients per mode: q+ = a q + b qd, qd+ = c q + d qd.
+    Eigen::VectorXd a, b, c, d;
+    // Forcing weights [order][node] per mode, for displacement and velocity.
+    std::array<std::array<Eigen::VectorXd, 5>, 5> wq, wv;
+  };
   // What carries from one step to the next: the modal state and the forcing history (its ring
   // as it is, so that a restored response sums the same terms in the same order).
   struct State {
@@ -49,21 +48,35 @@ class ModalResponse {
       v("count", s.count);
     }
   };
-  State state() const { return {q_, qd_, history_, head_, count_}; }
+  struct Scratch {
+    Eigen::VectorXd q, q_dot;  // the next state, before it is swapped in
+  };
+
+  // omega: natural frequency of each mode (rad/s, >= 0), zeta: modal damping ratio (< 1).
+  ModalResponse(const Eigen::VectorXd& omega, const Eigen::VectorXd& zeta, double h);
+  int size() const { return static_cast<int>(p_.omega.size()); }
+  // Sets q and q' and forgets the forcing history (a test fixture's start).
+  void reset(const Eigen::VectorXd& q, const Eigen::VectorXd& q_dot);
+  // Supplies forcing known from before the restart: past[0] = Q(t - h), past[1] = Q(t - 2h), ...
+  // (at most 4 used), so that the first steps are as accurate as the later ones.
+  void prime_history(const std::vector<Eigen::VectorXd>& past);
+  // Advances t -> t + h with forcing Q(t) (generalized force per unit generalized mass).
+  void advance(const Eigen::VectorXd& forcing) { advance(p_, s_, w_, forcing); }
+  // The step itself: `s` from t to t + h under the forcing Q(t), with `p`'s parameters (`w`
+  // sized by a response of the same parameters; no allocation).
+  static void advance(const Params& p, State& s, Scratch& w, const Eigen::VectorXd& forcing);
+  const Eigen::VectorXd& q() const { return s_.q; }
+  const Eigen::VectorXd& q_dot() const { return s_.q_dot; }
+  const Params& params() const { return p_; }
+
+  const State& state() const { return s_; }
   // Sizes must be this response's (std::invalid_argument otherwise).
   void set_state(const State& s);
 
  private:
-  double h_;
-  Eigen::VectorXd omega_, zeta_;
-  Eigen::VectorXd q_, qd_, tmp_q_, tmp_qd_;
-  // Transition coefficients per mode: q+ = a q + b qd, qd+ = c q + d qd.
-  Eigen::VectorXd a_, b_, c_, d_;
-  // Forcing weights [order][node] per mode, for displacement and velocity.
-  std::array<std::array<Eigen::VectorXd, 5>, 5> wq_, wv_;
-  std::array<Eigen::VectorXd, 5> history_;  // Q(t), Q(t-h), ... (ring)
-  int head_ = 0;
-  int count_ = 0;
+  Params p_;  // not changed after construction
+  State s_;
+  Scratch w_;
 };
 
 }  // namespace heliflex::rotor
