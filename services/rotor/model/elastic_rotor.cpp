@@ -45,15 +45,18 @@ ElasticRotor::ElasticRotor(const BladeDefinition& blade, const RotorConfig& cfg)
     tip_f_(i) = modes_.flap.shape(i, blade.radius).value;
     tip_l_(i) = modes_.lag.shape(i, blade.radius).value;
   }
-  for (int b = 0; b < cfg.blades; ++b) {
-    response_.emplace_back(w, zeta_, cfg.dt);
-    response_.back().reset(Eigen::VectorXd::Zero(3 * n_), Eigen::VectorXd::Zero(3 * n_));
-    last_forcing_.push_back(Eigen::VectorXd::Zero(3 * n_));
+  {
+    const ModalResponse at_rest(w, zeta_, cfg.dt);  // q = q' = 0, no forcing history
+    modal_ = at_rest.params();
+    modal_scratch_ = {Eigen::VectorXd::Zero(3 * n_), Eigen::VectorXd::Zero(3 * n_)};
+    state_.response.assign(static_cast<std::size_t>(cfg.blades), at_rest.state());
+    state_.last_forcing.assign(static_cast<std::size_t>(cfg.blades), Eigen::VectorXd::Zero(3 * n_));
   }
   samples_.resize(static_cast<std::size_t>(cfg.elements));
   Q_ = qdd_ = Eigen::VectorXd::Zero(3 * n_);
   articulated_ = blade.hub != HubType::kHingeless;
-  for (int b = 0; b < cfg.blades; ++b) fd_.emplace_back(3 * n_, cfg.dt);
+  state_.differences.assign(static_cast<std::size_t>(cfg.blades),
+                            BackwardDifferences(3 * n_, cfg.dt).state());
   fd_qd_ = fd_qdd_ = qd_use_ = Eigen::VectorXd::Zero(3 * n_);
   root_slope_f_ = root_slope_l_ = Eigen::VectorXd::Zero(n_);
   for (int i = 0; i < n_; ++i) {
@@ -72,9 +75,10 @@ ElasticRotor::ElasticRotor(const BladeDefinition& blade, const RotorConfig& cfg)
     rows_f_.resize(cfg.elements, 6);
     rows_l_.resize(cfg.elements, 6);
     rows_t_.resize(cfg.elements, 6);
-    pending_forcing_.assign(static_cast<std::size_t>(cfg.blades), Eigen::VectorXd::Zero(3 * n_));
-    forcing_gradient_.assign(static_cast<std::size_t>(cfg.blades),
-                             Eigen::MatrixXd::Zero(3 * n_, 6));
+    state_.pending_forcing.assign(static_cast<std::size_t>(cfg.blades),
+                                  Eigen::VectorXd::Zero(3 * n_));
+    state_.forcing_gradient.assign(static_cast<std::size_t>(cfg.blades),
+                                   Eigen::MatrixXd::Zero(3 * n_, 6));
   }
   psi_.assign(static_cast<std::size_t>(cfg.blades), 0.0);
   beta_tip_ = zeta_tip_ = psi_;
@@ -95,51 +99,41 @@ ElasticRotor::ElasticRotor(const BladeDefinition& blade, const RotorConfig& cfg)
 
 void ElasticRotor::set_state(int blade, const Eigen::VectorXd& q, const Eigen::VectorXd& q_dot) {
   const auto b = static_cast<std::size_t>(blade);
-  response_[b].reset(q, q_dot);
-  last_forcing_[b].setZero();
-  pending_ = false;
-}
-
-ElasticRotor::State ElasticRotor::state() const {
-  State s;
-  for (const auto& r : response_) s.response.push_back(r.state());
-  s.last_forcing = last_forcing_;
-  for (const auto& d : fd_) s.differences.push_back(d.state());
-  s.pending = pending_;
-  s.pending_forcing = pending_forcing_;
-  s.forcing_gradient = forcing_gradient_;
-  s.predicted_acceleration = predicted_acc_;
-  s.predicted_rates_dot = predicted_rates_dot_;
-  return s;
+  state_.response[b].q = q;
+  state_.response[b].q_dot = q_dot;
+  state_.response[b].count = 0;  // the forcing history restarts
+  state_.last_forcing[b].setZero();
+  state_.pending = false;
 }
 
 void ElasticRotor::set_state(const State& s) {
-  if (s.response.size() != response_.size() || s.last_forcing.size() != last_forcing_.size() ||
-      s.differences.size() != fd_.size() || s.pending_forcing.size() != pending_forcing_.size() ||
-      s.forcing_gradient.size() != forcing_gradient_.size())
-    throw std::invalid_argument("ElasticRotor::set_state: state of another rotor");
-  for (std::size_t b = 0; b < last_forcing_.size(); ++b)
-    if (s.last_forcing[b].size() != last_forcing_[b].size())
-      throw std::invalid_argument("ElasticRotor::set_state: state of another rotor");
-  for (std::size_t b = 0; b < response_.size(); ++b) response_[b].set_state(s.response[b]);
-  last_forcing_ = s.last_forcing;
-  for (std::size_t b = 0; b < fd_.size(); ++b) fd_[b].set_state(s.differences[b]);
-  pending_ = s.pending;
-  pending_forcing_ = s.pending_forcing;
-  forcing_gradient_ = s.forcing_gradient;
-  predicted_acc_ = s.predicted_acceleration;
-  predicted_rates_dot_ = s.predicted_rates_dot;
+  const auto same_sizes = [](const auto& a, const auto& b) {
+    if (a.size() != b.size()) return false;
+    for (std::size_t i = 0; i < a.size(); ++i)
+      if (a[i].rows() != b[i].rows() || a[i].cols() != b[i].cols()) return false;
+    return true;
+  };
+  bool ok = s.response.size() == state_.response.size() &&
+            s.differences.size() == state_.differences.size() &&
+            same_sizes(s.last_forcing, state_.last_forcing) &&
+            same_sizes(s.pending_forcing, state_.pending_forcing) &&
+            same_sizes(s.forcing_gradient, state_.forcing_gradient);
+  for (std::size_t b = 0; ok && b < s.response.size(); ++b)
+    ok = ModalResponse::fits(s.response[b], 3 * n_) &&
+         BackwardDifferences::fits(s.differences[b], 3 * n_);
+  if (!ok) throw std::invalid_argument("ElasticRotor::set_state: state of another rotor");
+  state_ = s;
 }
 
 void ElasticRotor::advance(const Vec3& acc_o, const Vec3& rates_dot_o) {
-  if (!pending_) return;
-  correction_ << acc_o - predicted_acc_, rates_dot_o - predicted_rates_dot_;
-  for (std::size_t b = 0; b < response_.size(); ++b) {
-    last_forcing_[b] = pending_forcing_[b];
-    last_forcing_[b].noalias() += forcing_gradient_[b] * correction_;
-    response_[b].advance(last_forcing_[b]);
+  if (!state_.pending) return;
+  correction_ << acc_o - state_.predicted_acceleration, rates_dot_o - state_.predicted_rates_dot;
+  for (std::size_t b = 0; b < state_.response.size(); ++b) {
+    state_.last_forcing[b] = state_.pending_forcing[b];
+    state_.last_forcing[b].noalias() += state_.forcing_gradient[b] * correction_;
+    ModalResponse::advance(modal_, state_.response[b], modal_scratch_, state_.last_forcing[b]);
   }
-  pending_ = false;
+  state_.pending = false;
 }
 
 ElementMotionInput ElasticRotor::motion_base(Angle azimuth, const Mat3& A, double r_m) const {
@@ -153,7 +147,7 @@ ElementMotionInput ElasticRotor::motion_base(Angle azimuth, const Mat3& A, doubl
 }
 
 void ElasticRotor::step(double t, const RotorInputs& in, Aerodynamics& aero, RotorOutputs& out) {
-  if (pending_)
+  if (state_.pending)
     throw std::logic_error("ElasticRotor::step: the last step is not advanced (advance())");
   const bool defer = cfg_.deferred_advance;
   const double W = cfg_.omega, L = blade_.length_m();
@@ -180,18 +174,18 @@ void ElasticRotor::step(double t, const RotorInputs& in, Aerodynamics& aero, Rot
     const double thc = in.theta1c * std::cos(az) + in.theta1s * std::sin(az);
     const double thc_d = W * (-in.theta1c * std::sin(az) + in.theta1s * std::cos(az));
     const double thc_dd = -W * W * thc;
-    const ModalResponse& R = response_[static_cast<std::size_t>(b)];
-    const Eigen::VectorXd& q = R.q();
+    const ModalResponse::State& R = state_.response[static_cast<std::size_t>(b)];
+    const Eigen::VectorXd& q = R.q;
     if (cfg_.backward_difference_rates) {
-      BackwardDifferences& fd = fd_[static_cast<std::size_t>(b)];
-      fd.push(q);  // q(t): Eqs. 47-48 then give the rates at t - dt
-      fd.first_derivative(fd_qd_);
-      fd.second_derivative(fd_qdd_);
+      BackwardDifferences::State& fd = state_.differences[static_cast<std::size_t>(b)];
+      BackwardDifferences::push(fd, q);  // q(t): Eqs. 47-48 then give the rates at t - dt
+      BackwardDifferences::first_derivative(fd, cfg_.dt, fd_qd_);
+      BackwardDifferences::second_derivative(fd, cfg_.dt, fd_qdd_);
       qd_use_ = fd_qd_ + cfg_.dt * fd_qdd_;
       qdd_ = fd_qdd_;
     } else {
-      qd_use_ = R.q_dot();
-      qdd_ = last_forcing_[static_cast<std::size_t>(b)] - damping_.cwiseProduct(qd_use_) -
+      qd_use_ = R.q_dot;
+      qdd_ = state_.last_forcing[static_cast<std::size_t>(b)] - damping_.cwiseProduct(qd_use_) -
              omega2_.cwiseProduct(q);
     }
     const Eigen::VectorXd& qd = qd_use_;
@@ -278,7 +272,7 @@ void ElasticRotor::step(double t, const RotorInputs& in, Aerodynamics& aero, Rot
       }
     }
     if (defer) {
-      Eigen::MatrixXd& grad = forcing_gradient_[static_cast<std::size_t>(b)];
+      Eigen::MatrixXd& grad = state_.forcing_gradient[static_cast<std::size_t>(b)];
       grad.middleRows(0, n_).noalias() = shapes_f_.lazyProduct(rows_f_);
       grad.middleRows(n_, n_).noalias() = shapes_l_.lazyProduct(rows_l_);
       grad.middleRows(2 * n_, n_).noalias() = shapes_t_.lazyProduct(rows_t_);
@@ -304,16 +298,17 @@ void ElasticRotor::step(double t, const RotorInputs& in, Aerodynamics& aero, Rot
     beta_tip[static_cast<std::size_t>(b)] = std::asin(tip_f / L);
     zeta_tip[static_cast<std::size_t>(b)] = std::asin(tip_l / L);
     if (defer) {
-      pending_forcing_[static_cast<std::size_t>(b)] = Q_;
+      state_.pending_forcing[static_cast<std::size_t>(b)] = Q_;
     } else {
-      last_forcing_[static_cast<std::size_t>(b)] = Q_;
-      response_[static_cast<std::size_t>(b)].advance(Q_);
+      state_.last_forcing[static_cast<std::size_t>(b)] = Q_;
+      ModalResponse::advance(modal_, state_.response[static_cast<std::size_t>(b)], modal_scratch_,
+                             Q_);
     }
   }
   if (defer) {
-    pending_ = true;
-    predicted_acc_ = in.hub.acceleration_o;
-    predicted_rates_dot_ = in.hub.rates_dot_o;
+    state_.pending = true;
+    state_.predicted_acceleration = in.hub.acceleration_o;
+    state_.predicted_rates_dot = in.hub.rates_dot_o;
   }
   out.azimuth = std::fmod(W * t, 2 * std::numbers::pi);
   if (nb >= 3) {

@@ -5,44 +5,48 @@
 namespace heliflex::rotor {
 
 BackwardDifferences::BackwardDifferences(int size, double h) : h_(h) {
-  for (auto& v : ring_) v = Eigen::VectorXd::Zero(size);
+  for (auto& v : s_.ring) v = Eigen::VectorXd::Zero(size);
+}
+
+bool BackwardDifferences::fits(const State& s, Eigen::Index size) {
+  bool ok = s.head >= 0 && s.head < 7 && s.count >= 0;
+  for (const auto& v : s.ring) ok = ok && v.size() == size;
+  return ok;
 }
 
 void BackwardDifferences::set_state(const State& s) {
-  bool ok = s.head >= 0 && s.head < 7 && s.count >= 0;
-  for (std::size_t i = 0; i < ring_.size(); ++i) ok = ok && s.ring[i].size() == ring_[i].size();
-  if (!ok) throw std::invalid_argument("BackwardDifferences::set_state: state of another size");
-  ring_ = s.ring;
-  head_ = s.head;
-  count_ = s.count;
+  if (!fits(s, s_.ring[0].size()))
+    throw std::invalid_argument("BackwardDifferences::set_state: state of another size");
+  s_ = s;
 }
 
-void BackwardDifferences::push(const Eigen::VectorXd& w) {
-  if (count_ == 0) {
-    for (auto& v : ring_) v = w;
+void BackwardDifferences::push(State& s, const Eigen::VectorXd& w) {
+  if (s.count == 0) {
+    for (auto& v : s.ring) v = w;
   } else {
-    head_ = (head_ + 1) % 7;
-    ring_[static_cast<std::size_t>(head_)] = w;
+    s.head = (s.head + 1) % 7;
+    s.ring[static_cast<std::size_t>(s.head)] = w;
   }
-  ++count_;
+  ++s.count;
 }
 
-const Eigen::VectorXd& BackwardDifferences::sample(int age) const {
-  return ring_[static_cast<std::size_t>((head_ - age + 7) % 7)];
+const Eigen::VectorXd& BackwardDifferences::sample(const State& s, int age) {
+  return s.ring[static_cast<std::size_t>((s.head - age + 7) % 7)];
 }
 
 void BackwardDifferences::first_derivative_half(Eigen::VectorXd& out) const {
   out = (3 * sample(0) - sample(1) - 3 * sample(2) + sample(3)) / (4 * h_);
 }
 
-void BackwardDifferences::first_derivative(Eigen::VectorXd& out) const {
-  out = (3 * sample(0) + 2 * sample(1) - 4 * sample(2) - 2 * sample(3) + sample(4)) / (8 * h_);
+void BackwardDifferences::first_derivative(const State& s, double h, Eigen::VectorXd& out) {
+  out = (3 * sample(s, 0) + 2 * sample(s, 1) - 4 * sample(s, 2) - 2 * sample(s, 3) + sample(s, 4)) /
+        (8 * h);
 }
 
-void BackwardDifferences::second_derivative(Eigen::VectorXd& out) const {
-  out = (9 * sample(0) - 6 * sample(1) - 17 * sample(2) + 12 * sample(3) + 7 * sample(4) -
-         6 * sample(5) + sample(6)) /
-        (16 * h_ * h_);
+void BackwardDifferences::second_derivative(const State& s, double h, Eigen::VectorXd& out) {
+  out = (9 * sample(s, 0) - 6 * sample(s, 1) - 17 * sample(s, 2) + 12 * sample(s, 3) +
+         7 * sample(s, 4) - 6 * sample(s, 5) + sample(s, 6)) /
+        (16 * h * h);
 }
 
 }  // namespace heliflex::rotor

@@ -74,12 +74,16 @@ void ModalResponse::reset(const Eigen::VectorXd& q, const Eigen::VectorXd& q_dot
   s_.count = 0;
 }
 
-void ModalResponse::set_state(const State& s) {
-  const auto n = static_cast<Eigen::Index>(size());
+bool ModalResponse::fits(const State& s, Eigen::Index n) {
   bool ok = s.q.size() == n && s.q_dot.size() == n && s.head >= 0 && s.head < 5 && s.count >= 0 &&
             s.count <= 5;
   for (const auto& h : s.history) ok = ok && h.size() == n;
-  if (!ok) throw std::invalid_argument("ModalResponse::set_state: state of another size");
+  return ok;
+}
+
+void ModalResponse::set_state(const State& s) {
+  if (!fits(s, size()))
+    throw std::invalid_argument("ModalResponse::set_state: state of another size");
   s_ = s;
 }
 

@@ -134,8 +134,10 @@ class ElasticRotor {
   // Does nothing when no step is pending.
   void advance(const Vec3& hub_acceleration_o, const Vec3& hub_rates_dot_o);
   // The pending step advanced with the accelerations it was computed with.
-  void advance_as_predicted() { advance(predicted_acc_, predicted_rates_dot_); }
-  bool advance_pending() const { return pending_; }
+  void advance_as_predicted() {
+    advance(state_.predicted_acceleration, state_.predicted_rates_dot);
+  }
+  bool advance_pending() const { return state_.pending; }
   const ModalResult& modes() const { return modes_; }
   const std::vector<double>& element_radii() const { return r_; }       // m
   const std::vector<double>& element_widths() const { return width_; }  // m
@@ -170,18 +172,20 @@ class ElasticRotor {
       v("predicted_rates_dot", s.predicted_rates_dot);
     }
   };
-  State state() const;
+  const State& state() const { return state_; }
   void set_state(const State& s);  // std::invalid_argument for another rotor's
   const Eigen::VectorXd& generalized_velocities(int blade) const {
-    return response_[static_cast<std::size_t>(blade)].q_dot();
+    return state_.response[static_cast<std::size_t>(blade)].q_dot;
   }
   const Eigen::VectorXd& generalized_coordinates(int blade) const {
-    return response_[static_cast<std::size_t>(blade)].q();
+    return state_.response[static_cast<std::size_t>(blade)].q;
   }
 
  private:
   // Kinematics input of a point at radius r_m on a blade at `azimuth` (no deflection set).
   ElementMotionInput motion_base(Angle azimuth, const Mat3& A, double r_m) const;
+
+  // Parameters: set up by the constructor, not changed after it.
   BladeDefinition blade_;
   RotorConfig cfg_;
   ModalResult modes_;
@@ -190,28 +194,26 @@ class ElasticRotor {
   // Mode shapes sampled at the element mid-points: [dof][element] -> vector over modes.
   std::vector<Eigen::VectorXd> xf_, xl_, xt_;
   std::vector<BladeStation> props_;
-  Eigen::VectorXd omega2_, zeta_, damping_;  // w^2, zeta, 2 zeta w per mode
-  Eigen::VectorXd tip_f_, tip_l_;            // flap / lag shapes at the tip
-  std::vector<ModalResponse> response_;
-  std::vector<Eigen::VectorXd> last_forcing_;
+  Eigen::VectorXd omega2_, zeta_, damping_;         // w^2, zeta, 2 zeta w per mode
+  Eigen::VectorXd tip_f_, tip_l_;                   // flap / lag shapes at the tip
+  ModalResponse::Params modal_;                     // the convolution of every blade's modes
+  std::vector<double> station_r_;                   // m
+  bool articulated_ = false;                        // hinged or spring-hinged hub
+  Eigen::VectorXd root_slope_f_, root_slope_l_;     // mode slopes at the hinge
+  Eigen::MatrixXd shapes_f_, shapes_l_, shapes_t_;  // n x elements: the mode shapes there
+  std::vector<Eigen::VectorXd> sf_, sl_;            // flap / lag shapes at the stations
+
+  // The state: all that carries from one step to the next (state(), set_state()).
+  State state_;
+
+  // Scratch of a step (sized once; nothing in it carries over).
+  ModalResponse::Scratch modal_scratch_;
   std::vector<ElementLoadSample> samples_;
   Eigen::VectorXd Q_, qdd_;
-  std::vector<double> psi_, beta_tip_, zeta_tip_;  // per blade, sized once
-  std::vector<double> station_r_;                  // m
-  bool articulated_ = false;                       // hinged or spring-hinged hub
-  std::vector<BackwardDifferences> fd_;            // per blade (backward_difference_rates)
+  std::vector<double> psi_, beta_tip_, zeta_tip_;  // per blade
   Eigen::VectorXd fd_qd_, fd_qdd_, qd_use_;
-  Eigen::VectorXd root_slope_f_, root_slope_l_;  // mode slopes at the hinge
-  // deferred_advance: per blade, the pending forcing and its gradient d Q / d (a, alpha)
-  // (3 n x 6), and the hub accelerations it was computed with (in O).
-  bool pending_ = false;
-  std::vector<Eigen::VectorXd> pending_forcing_;
-  std::vector<Eigen::MatrixXd> forcing_gradient_;
-  Vec3 predicted_acc_ = Vec3::Zero(), predicted_rates_dot_ = Vec3::Zero();
   Eigen::Matrix<double, 6, 1> correction_;
-  Eigen::MatrixXd shapes_f_, shapes_l_, shapes_t_;  // n x elements: the mode shapes there
-  Eigen::Matrix<double, Eigen::Dynamic, 6> rows_f_, rows_l_, rows_t_;  // per element (scratch)
-  std::vector<Eigen::VectorXd> sf_, sl_;  // flap / lag shapes at the stations
+  Eigen::Matrix<double, Eigen::Dynamic, 6> rows_f_, rows_l_, rows_t_;  // per element
 };
 
 }  // namespace heliflex::rotor

@@ -20,20 +20,13 @@
 
 namespace heliflex::rotor {
 
+// The step `h` is its parameter, the samples (`State`, a value) its only carried data; the
+// static functions are the same operations on a state held elsewhere (ElasticRotor::State).
 class BackwardDifferences {
  public:
-  BackwardDifferences(int size, double h);
-  // Appends the newest sample w(t + h); the derivatives then refer to t.
-  void push(const Eigen::VectorXd& w_newest);
-  bool primed() const { return count_ > 0; }
-  void first_derivative_half(Eigen::VectorXd& out) const;  // Eq. 46 at t + h/2
-  void first_derivative(Eigen::VectorXd& out) const;       // Eq. 47 at t
-  void second_derivative(Eigen::VectorXd& out) const;      // Eq. 48 at t
-  const Eigen::VectorXd& sample(int age) const;            // age 0 = w(t+h), 1 = w(t), ...
-
   struct State {  // the samples as they are in the ring
     std::array<Eigen::VectorXd, 7> ring;
-    int head = 0;
+    int head = 0;  // index of the newest sample
     std::int64_t count = 0;
     bool operator==(const State&) const = default;
     template <class V, class S>
@@ -43,14 +36,29 @@ class BackwardDifferences {
       v("count", s.count);
     }
   };
-  State state() const { return {ring_, head_, count_}; }
+
+  BackwardDifferences(int size, double h);
+  // Appends the newest sample w(t + h); the derivatives then refer to t.
+  void push(const Eigen::VectorXd& w_newest) { push(s_, w_newest); }
+  bool primed() const { return s_.count > 0; }
+  void first_derivative_half(Eigen::VectorXd& out) const;  // Eq. 46 at t + h/2
+  void first_derivative(Eigen::VectorXd& out) const { first_derivative(s_, h_, out); }    // Eq. 47
+  void second_derivative(Eigen::VectorXd& out) const { second_derivative(s_, h_, out); }  // 48
+  const Eigen::VectorXd& sample(int age) const { return sample(s_, age); }  // 0 = w(t+h), ...
+
+  static void push(State& s, const Eigen::VectorXd& w_newest);
+  static const Eigen::VectorXd& sample(const State& s, int age);
+  static void first_derivative(const State& s, double h, Eigen::VectorXd& out);   // Eq. 47 at t
+  static void second_derivative(const State& s, double h, Eigen::VectorXd& out);  // Eq. 48 at t
+
+  const State& state() const { return s_; }
   void set_state(const State& s);  // std::invalid_argument for another size
+  // Whether `s` is a state of differences of vectors of `size` values.
+  static bool fits(const State& s, Eigen::Index size);
 
  private:
   double h_;
-  std::array<Eigen::VectorXd, 7> ring_;
-  int head_ = 0;  // index of the newest sample
-  std::int64_t count_ = 0;
+  State s_;
 };
 
 }  // namespace heliflex::rotor

@@ -72,6 +72,8 @@ class ModalResponse {
   const State& state() const { return s_; }
   // Sizes must be this response's (std::invalid_argument otherwise).
   void set_state(const State& s);
+  // Whether `s` is a state of a response of n modes.
+  static bool fits(const State& s, Eigen::Index n);
 
  private:
   Params p_;  // not changed after construction
