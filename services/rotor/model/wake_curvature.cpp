@@ -54,12 +54,13 @@ Eigen::Matrix3d WakeCurvature::delta_L(double kr, double kc, double ks, double X
 Vec3 WakeCurvature::at(int blade, int element, double r_m, double azimuth) const {
   Vec3 v = base_.at(blade, element, r_m, azimuth);
   if (azimuth != cached_psi_) {  // once per azimuth (every element of a blade shares it)
-    cached_cos_ = std::cos(azimuth - wind_azimuth_);
-    cached_sin_ = std::sin(azimuth - wind_azimuth_);
+    cached_cos_ = std::cos(azimuth - s_.wind_azimuth);
+    cached_sin_ = std::sin(azimuth - s_.wind_azimuth);
     cached_psi_ = azimuth;
   }
   const double rb = std::min(r_m / R_, 1.0);
-  v.z() -= (delta_(0) + rb * (delta_(1) * cached_sin_ + delta_(2) * cached_cos_)) * tip_speed_;
+  v.z() -=
+      (s_.delta(0) + rb * (s_.delta(1) * cached_sin_ + s_.delta(2) * cached_cos_)) * tip_speed_;
   return v;
 }
 
@@ -67,14 +68,14 @@ void WakeCurvature::advance(const Vec3& u, const Vec3& w, double beta1c, double 
                             const FirstHarmonicInflow& lu, double dt) {
   const double dpsi = omega_ * dt;
   // Tip-path-plane flapping rates (rad/s) by a backward difference.
-  const double b1c_dot = have_prev_beta_ ? (beta1c - prev_beta1c_) / dt : 0.0;
-  const double b1s_dot = have_prev_beta_ ? (beta1s - prev_beta1s_) / dt : 0.0;
-  prev_beta1c_ = beta1c, prev_beta1s_ = beta1s, have_prev_beta_ = true;
+  const double b1c_dot = s_.have_prev_beta ? (beta1c - s_.prev_beta1c) / dt : 0.0;
+  const double b1s_dot = s_.have_prev_beta ? (beta1s - s_.prev_beta1s) / dt : 0.0;
+  s_.prev_beta1c = beta1c, s_.prev_beta1s = beta1s, s_.have_prev_beta = true;
   // The disc's angular rate in O (x aft, y starboard): the frame's plus the tilt rate of the
   // plane z = beta1c x + beta1s y (about x by beta1s, about y by -beta1c); then in wind axes.
   const double wx = w.x() + b1s_dot, wy = w.y() - b1c_dot;
-  wind_azimuth_ = lu.wind_azimuth;
-  const double cw = std::cos(wind_azimuth_), sw = std::sin(wind_azimuth_);
+  s_.wind_azimuth = lu.wind_azimuth;
+  const double cw = std::cos(s_.wind_azimuth), sw = std::sin(s_.wind_azimuth);
   const double wx_w = cw * wx + sw * wy, wy_w = -sw * wx + cw * wy;
   // Roll rate p is about the forward axis, -x: p - beta1s' = -wx_w; q - beta1c' = wy_w.
   const double mu = std::hypot(u.x(), u.y()) / tip_speed_, mu_z = u.z() / tip_speed_;
@@ -84,9 +85,9 @@ void WakeCurvature::advance(const Vec3& u, const Vec3& w, double beta1c, double 
   const double vt = std::max(std::sqrt(mu * mu + lam * lam), 1e-4);
   const double v = std::max((mu * mu + lam * (lam + lu.lambda_mean)) / vt, 1e-4);
   const double blend = 1.0 - std::exp(-15 * kPi * vt / 32 * dpsi);
-  kappa_c_ += blend * (kc_qs - kappa_c_);
-  kappa_s_ += blend * (ks_qs - kappa_s_);
-  kr_ = std::isnan(fixed_kr_) ? scheduled_kr(u.norm() * rho_ratio_sqrt_) : fixed_kr_;
+  s_.kappa_c += blend * (kc_qs - s_.kappa_c);
+  s_.kappa_s += blend * (ks_qs - s_.kappa_s);
+  s_.kr = std::isnan(fixed_kr_) ? scheduled_kr(u.norm() * rho_ratio_sqrt_) : fixed_kr_;
   // The added inflow: M ddelta/dpsi + Vm L~^-1 delta = Vm L~^-1 dL L~^-1 lambda_u, backward
   // Euler in psi.
   const Eigen::Matrix3d Linv = L_tilde(lu.skew_x).inverse();
@@ -96,23 +97,16 @@ void WakeCurvature::advance(const Vec3& u, const Vec3& w, double beta1c, double 
   A.row(2) *= v;
   const Eigen::Vector3d M(128.0 / (75 * kPi), 16.0 / (45 * kPi), 16.0 / (45 * kPi));
   const Eigen::Vector3d rhs =
-      M.cwiseProduct(delta_) / dpsi +
-      A * (delta_L(kr_, kappa_c_, kappa_s_, lu.skew_x, mu) * (Linv * lu.lambda));
+      M.cwiseProduct(s_.delta) / dpsi +
+      A * (delta_L(s_.kr, s_.kappa_c, s_.kappa_s, lu.skew_x, mu) * (Linv * lu.lambda));
   Eigen::Matrix3d S = A;
   S.diagonal() += M / dpsi;
-  delta_ = S.partialPivLu().solve(rhs);
+  s_.delta = S.partialPivLu().solve(rhs);
   cached_psi_ = std::numeric_limits<double>::quiet_NaN();
 }
 
 void WakeCurvature::set_state(const State& s) {
-  kappa_c_ = s.kappa_c;
-  kappa_s_ = s.kappa_s;
-  kr_ = s.kr;
-  prev_beta1c_ = s.prev_beta1c;
-  prev_beta1s_ = s.prev_beta1s;
-  have_prev_beta_ = s.have_prev_beta;
-  wind_azimuth_ = s.wind_azimuth;
-  delta_ = s.delta;
+  s_ = s;
   cached_psi_ = std::numeric_limits<double>::quiet_NaN();  // the cache is of the old state
 }
 

@@ -9,7 +9,6 @@
 #pragma once
 
 #include <array>
-#include <utility>
 
 #include "heliflex/rotor/blade_element.hpp"
 #include "heliflex/rotor/wake_curvature.hpp"
@@ -19,11 +18,11 @@ namespace heliflex::rotor {
 class UniformInflow final : public InducedVelocity {
  public:
   UniformInflow(double radius_m, double omega, double air_density, double lambda0 = 0.05);
-  Vec3 at(int, int, double, double) const override { return Vec3(0, 0, -lambda0_ * tip_speed_); }
+  Vec3 at(int, int, double, double) const override { return Vec3(0, 0, -s_.lambda0 * tip_speed_); }
   // Advances over dt with the hub velocity (relative to the air, in O) and the aerodynamic
   // thrust (N, along +z_O) of the step.
   void advance(const Vec3& hub_velocity_o, double thrust_n, double dt);
-  double lambda0() const { return lambda0_; }
+  double lambda0() const { return s_.lambda0; }
   // For the wake curvature: [lambda0, 0, 0], the skew of the last step (quasi-steady, chi =
   // atan2(mu, lambda0 + mu_z)) and its downstream direction (held below mu = 0.01).
   FirstHarmonicInflow first_harmonic() const;
@@ -42,18 +41,13 @@ class UniformInflow final : public InducedVelocity {
       v("wind", s.wind);
     }
   };
-  State state() const { return {lambda0_, mu_, mu_z_, {wind_.first, wind_.second}}; }
-  void set_state(const State& s) {
-    lambda0_ = s.lambda0;
-    mu_ = s.mu;
-    mu_z_ = s.mu_z;
-    wind_ = {s.wind[0], s.wind[1]};
-  }
+  const State& state() const { return s_; }
+  void set_state(const State& s) { s_ = s; }
 
  private:
-  double radius_, omega_, rho_, tip_speed_, lambda0_;
-  double mu_ = 0, mu_z_ = 0;                  // of the last step
-  std::pair<double, double> wind_{0.0, 0.0};  // last in-plane downstream direction (mu > 0.01)
+  const double radius_, omega_, rho_, tip_speed_;  // parameters
+  // lambda0; mu and mu_z of the last step; its last in-plane downstream direction (mu > 0.01)
+  State s_;
 };
 
 }  // namespace heliflex::rotor

@@ -70,10 +70,10 @@ class WakeCurvature final : public InducedVelocity {
   // [lambda0, lambda1s, lambda1c].
   static Eigen::Matrix3d delta_L(double kr, double kappa_c, double kappa_s, double X, double mu);
 
-  double kappa_c() const { return kappa_c_; }
-  double kappa_s() const { return kappa_s_; }
-  double kr() const { return kr_; }
-  const Vec3& distortion() const { return delta_; }  // [delta0, delta1s, delta1c]
+  double kappa_c() const { return s_.kappa_c; }
+  double kappa_s() const { return s_.kappa_s; }
+  double kr() const { return s_.kr; }
+  const Vec3& distortion() const { return s_.delta; }  // [delta0, delta1s, delta1c]
 
   struct State {
     double kappa_c = 0, kappa_s = 0, kr = 0, prev_beta1c = 0, prev_beta1s = 0;
@@ -93,21 +93,16 @@ class WakeCurvature final : public InducedVelocity {
       v("delta", s.delta);
     }
   };
-  State state() const {
-    return {kappa_c_,     kappa_s_,        kr_,           prev_beta1c_,
-            prev_beta1s_, have_prev_beta_, wind_azimuth_, delta_};
-  }
+  const State& state() const { return s_; }
   void set_state(const State& s);
 
  private:
+  // Parameters, set up by the constructor.
   const InducedVelocity& base_;
   double R_, omega_, tip_speed_, fixed_kr_;
   double rho_ratio_sqrt_ = 1;  // sqrt(rho / rho_0): true to equivalent airspeed
-  double kappa_c_ = 0, kappa_s_ = 0, kr_ = 0;
-  double prev_beta1c_ = 0, prev_beta1s_ = 0;
-  bool have_prev_beta_ = false;
-  double wind_azimuth_ = 0;
-  Vec3 delta_ = Vec3::Zero();
+  State s_;                    // the state: all that carries from one step to the next
+  // Scratch: the last azimuth's cosine and sine (not state).
   mutable double cached_psi_ = std::numeric_limits<double>::quiet_NaN();
   mutable double cached_cos_ = 1, cached_sin_ = 0;
 };
