@@ -111,13 +111,13 @@ PetersHeInflow::PetersHeInflow(double R, double omega, double rho, int max_m, in
   cached_cos_.assign(static_cast<std::size_t>(max_m + 1), 0.0);
   cached_sin_.assign(static_cast<std::size_t>(max_m + 1), 0.0);
   sin_m_.assign(static_cast<std::size_t>(max_m + 1), 0.0);
-  a_ = Eigen::VectorXd::Zero(nc);
-  b_ = Eigen::VectorXd::Zero(ns);
-  a_(0) = lambda0 / std::sqrt(3.0);
+  s_.alpha = Eigen::VectorXd::Zero(nc);
+  s_.beta = Eigen::VectorXd::Zero(ns);
+  s_.alpha(0) = lambda0 / std::sqrt(3.0);
   tau_c_.resize(nc), rhs_c_.resize(nc), Mc_.resize(nc);
   tau_s_.resize(ns), rhs_s_.resize(ns), Ms_.resize(ns);
-  prev_tau_c_ = Eigen::VectorXd::Zero(nc);  // sized here so that a state has one size
-  prev_tau_s_ = Eigen::VectorXd::Zero(ns);
+  s_.prev_tau_c = Eigen::VectorXd::Zero(nc);  // sized here so that a state has one size
+  s_.prev_tau_s = Eigen::VectorXd::Zero(ns);
   for (Eigen::Index i = 0; i < nc; ++i) Mc_(i) = 2.0 / std::numbers::pi * H(cos_[i].m, cos_[i].n);
   for (Eigen::Index i = 0; i < ns; ++i) Ms_(i) = 2.0 / std::numbers::pi * H(sin_[i].m, sin_[i].n);
   Lc_.resize(nc, nc), Lc_inv_.resize(nc, nc), Ac_.resize(nc, nc);
@@ -147,7 +147,7 @@ void PetersHeInflow::build_L(double X) {
           entry(sin_[i], sin_[k], false);
   Lc_inv_ = Lc_.inverse();
   if (Ls_.size() > 0) Ls_inv_ = Ls_.inverse();
-  X_ = X;
+  s_.X = X;
 }
 
 void PetersHeInflow::factorise(double vt, double v, double odt) {
@@ -161,47 +161,42 @@ void PetersHeInflow::factorise(double vt, double v, double odt) {
     As_.diagonal() += Ms_ * odt;
     lu_s_.compute(As_);
   }
-  vt_ = vt, v_ = v, odt_ = odt;
-}
-
-PetersHeInflow::State PetersHeInflow::state() const {
-  return {a_,  b_, prev_tau_c_, prev_tau_s_, have_prev_tau_, X_,
-          vt_, v_, odt_,        psi_wind_,   lambda_mean_};
+  s_.vt = vt, s_.v = v, s_.odt = odt;
 }
 
 void PetersHeInflow::set_state(const State& s) {
-  if (s.alpha.size() != a_.size() || s.beta.size() != b_.size() ||
-      s.prev_tau_c.size() != a_.size() || s.prev_tau_s.size() != b_.size())
+  if (s.alpha.size() != s_.alpha.size() || s.beta.size() != s_.beta.size() ||
+      s.prev_tau_c.size() != s_.alpha.size() || s.prev_tau_s.size() != s_.beta.size())
     throw std::invalid_argument("PetersHeInflow::set_state: state of another model");
-  a_ = s.alpha;
-  b_ = s.beta;
-  prev_tau_c_ = s.prev_tau_c;
-  prev_tau_s_ = s.prev_tau_s;
-  have_prev_tau_ = s.have_prev_tau;
-  psi_wind_ = s.psi_wind;
-  lambda_mean_ = s.lambda_mean;
+  s_.alpha = s.alpha;
+  s_.beta = s.beta;
+  s_.prev_tau_c = s.prev_tau_c;
+  s_.prev_tau_s = s.prev_tau_s;
+  s_.have_prev_tau = s.have_prev_tau;
+  s_.psi_wind = s.psi_wind;
+  s_.lambda_mean = s.lambda_mean;
   // The matrices and their factorisation are functions of (X, vt, v, odt): rebuilt as they were.
   build_L(s.X);
   if (s.odt > 0)
     factorise(s.vt, s.v, s.odt);
   else
-    vt_ = s.vt, v_ = s.v, odt_ = s.odt;
+    s_.vt = s.vt, s_.v = s.v, s_.odt = s.odt;
   passage_dt_ = -1;                                        // recomputed from dt
   cached_psi_ = std::numeric_limits<double>::quiet_NaN();  // of the old states
 }
 
 double PetersHeInflow::lambda0() const {
-  return std::sqrt(3.0) * a_(0);
+  return std::sqrt(3.0) * s_.alpha(0);
 }
 
 FirstHarmonicInflow PetersHeInflow::first_harmonic() const {
   const double k = std::sqrt(7.5);  // shape(1, 2, r) = sqrt(15/2) r
   FirstHarmonicInflow f;
-  f.lambda =
-      Vec3(lambda0(), sin12_ >= 0 ? k * b_(sin12_) : 0.0, cos12_ >= 0 ? k * a_(cos12_) : 0.0);
-  f.lambda_mean = lambda_mean_ < 0 ? lambda0() : lambda_mean_;
-  f.skew_x = X_;
-  f.wind_azimuth = psi_wind_;
+  f.lambda = Vec3(lambda0(), sin12_ >= 0 ? k * s_.beta(sin12_) : 0.0,
+                  cos12_ >= 0 ? k * s_.alpha(cos12_) : 0.0);
+  f.lambda_mean = s_.lambda_mean < 0 ? lambda0() : s_.lambda_mean;
+  f.skew_x = s_.X;
+  f.wind_azimuth = s_.psi_wind;
   return f;
 }
 
@@ -211,9 +206,9 @@ double PetersHeInflow::thrust_coefficient(double T) const {
 
 void PetersHeInflow::copy_states(std::vector<double>& out) const {
   out.resize(cos_.size() + sin_.size());  // allocates on the first call only
-  for (Eigen::Index i = 0; i < a_.size(); ++i) out[static_cast<std::size_t>(i)] = a_(i);
-  for (Eigen::Index i = 0; i < b_.size(); ++i)
-    out[cos_.size() + static_cast<std::size_t>(i)] = b_(i);
+  for (Eigen::Index i = 0; i < s_.alpha.size(); ++i) out[static_cast<std::size_t>(i)] = s_.alpha(i);
+  for (Eigen::Index i = 0; i < s_.beta.size(); ++i)
+    out[cos_.size() + static_cast<std::size_t>(i)] = s_.beta(i);
 }
 
 double PetersHeInflow::induced(int e, double rb, double psi) const {
@@ -221,10 +216,11 @@ double PetersHeInflow::induced(int e, double rb, double psi) const {
   if (psi != cached_psi_) {  // once per azimuth (every element of a blade shares it)
     harmonics(psi, cached_cos_, cached_sin_);
     for (Eigen::Index i = 0; i < nc; ++i)
-      coef_(i) = a_(i) * cached_cos_[static_cast<std::size_t>(cos_[static_cast<std::size_t>(i)].m)];
-    for (Eigen::Index j = 0; j < b_.size(); ++j)
+      coef_(i) =
+          s_.alpha(i) * cached_cos_[static_cast<std::size_t>(cos_[static_cast<std::size_t>(i)].m)];
+    for (Eigen::Index j = 0; j < s_.beta.size(); ++j)
       coef_(nc + j) =
-          b_(j) * cached_sin_[static_cast<std::size_t>(sin_[static_cast<std::size_t>(j)].m)];
+          s_.beta(j) * cached_sin_[static_cast<std::size_t>(sin_[static_cast<std::size_t>(j)].m)];
     cached_psi_ = psi;
   }
   if (e >= 0) return phi_.row(e).dot(coef_);
@@ -233,7 +229,7 @@ double PetersHeInflow::induced(int e, double rb, double psi) const {
     const PetersHeState& st = cos_[static_cast<std::size_t>(i)];
     lam += shape(st.m, st.n, rb) * coef_(i);
   }
-  for (Eigen::Index j = 0; j < b_.size(); ++j) {
+  for (Eigen::Index j = 0; j < s_.beta.size(); ++j) {
     const PetersHeState& st = sin_[static_cast<std::size_t>(j)];
     lam += shape(st.m, st.n, rb) * coef_(nc + j);
   }
@@ -246,7 +242,7 @@ Vec3 PetersHeInflow::at(int, int element, double r_m, double azimuth) const {
                          r_[static_cast<std::size_t>(element)] == r_m;
   const int e = tabulated ? element : -1;
   const double rb = std::min(r_m / R_, 1.0);
-  return Vec3(0, 0, -induced(e, rb, azimuth - psi_wind_) * tip_speed_);
+  return Vec3(0, 0, -induced(e, rb, azimuth - s_.psi_wind) * tip_speed_);
 }
 
 void PetersHeInflow::advance(const Vec3& u, const std::vector<double>& thrust,
@@ -262,7 +258,7 @@ void PetersHeInflow::advance(const Vec3& u, const std::vector<double>& thrust,
       load_(e) = thrust[static_cast<std::size_t>(b * ne + e)] * scale *
                  width_[static_cast<std::size_t>(e)] / R_;
     proj_.noalias() = phi_.transpose() * load_;  // cosine states, then sine states
-    harmonics(azimuth[static_cast<std::size_t>(b)] - psi_wind_, cos_m_, sin_m_);
+    harmonics(azimuth[static_cast<std::size_t>(b)] - s_.psi_wind, cos_m_, sin_m_);
     const Eigen::Index nc = tau_c_.size();
     Eigen::Index js = 0;
     for (Eigen::Index i = 0; i < nc; ++i) {
@@ -278,36 +274,37 @@ void PetersHeInflow::advance(const Vec3& u, const std::vector<double>& thrust,
   }
   // Flow parameters.
   const double mu = std::hypot(u.x(), u.y()) / tip_speed_, mu_z = u.z() / tip_speed_;
-  if (mu > 0.01) psi_wind_ = std::atan2(-u.y(), -u.x());
+  if (mu > 0.01) s_.psi_wind = std::atan2(-u.y(), -u.x());
   // The wake skew and the mass flow are properties of the mean wake: they follow the momentum
   // inflow through a first-order lag of one revolution, so that the per-blade-passage
   // fluctuation of lambda0 does not refactor the system every step.
   const double blend = 1.0 - std::exp(-omega_ * dt / (2 * std::numbers::pi));
-  lambda_mean_ = lambda_mean_ < 0 ? lambda0() : lambda_mean_ + blend * (lambda0() - lambda_mean_);
-  const double lm = lambda_mean_, lam = lm + mu_z;
+  s_.lambda_mean =
+      s_.lambda_mean < 0 ? lambda0() : s_.lambda_mean + blend * (lambda0() - s_.lambda_mean);
+  const double lm = s_.lambda_mean, lam = lm + mu_z;
   const double vt = std::max(std::sqrt(mu * mu + lam * lam), 1e-4);
   const double v = std::max((mu * mu + lam * (lam + lm)) / vt, 1e-4);
   const double chi = std::min(std::atan2(mu, std::abs(lam)), 89.0 * std::numbers::pi / 180);
   const double X = std::tan(0.5 * chi);
   const double odt = 1.0 / (omega_ * dt);
-  const bool new_L = std::abs(X - X_) > 1e-3;
+  const bool new_L = std::abs(X - s_.X) > 1e-3;
   if (new_L) build_L(X);
-  if (new_L || std::abs(vt - vt_) > 2e-3 * vt || std::abs(v - v_) > 2e-3 * v || odt != odt_)
+  if (new_L || std::abs(vt - s_.vt) > 2e-3 * vt || std::abs(v - s_.v) > 2e-3 * v || odt != s_.odt)
     factorise(vt, v, odt);
   // The forcing is the mean of this step's and the last step's pressure coefficients (the
   // trapezoidal value half a step back): the loads and the inflow are coupled explicitly (the
   // loads of a step drive the inflow of the next), and with 6 modes per DOF and the 47/62-state
   // models that coupling kept a two-step oscillation alive, so the 80 kt rotor never settled to
   // 1P (measured: trim stalled at |r| 0.1; with the mean it converges).
-  if (!have_prev_tau_) {
-    prev_tau_c_ = tau_c_;
-    prev_tau_s_ = tau_s_;
-    have_prev_tau_ = true;
+  if (!s_.have_prev_tau) {
+    s_.prev_tau_c = tau_c_;
+    s_.prev_tau_s = tau_s_;
+    s_.have_prev_tau = true;
   }
-  tau_c_.swap(prev_tau_c_);
-  tau_s_.swap(prev_tau_s_);
-  tau_c_ = 0.5 * (tau_c_ + prev_tau_c_);  // tau_c_ held the last step's, prev_ this step's
-  tau_s_ = 0.5 * (tau_s_ + prev_tau_s_);
+  tau_c_.swap(s_.prev_tau_c);
+  tau_s_.swap(s_.prev_tau_s);
+  tau_c_ = 0.5 * (tau_c_ + s_.prev_tau_c);  // tau_c_ held the last step's, prev_ this step's
+  tau_s_ = 0.5 * (tau_s_ + s_.prev_tau_s);
   // Blade-passage harmonics (m a multiple of the blade count): all blades load them in phase, so
   // their forcing is a pattern turning with the rotor at m/rev. The mean above is centred 1.5
   // steps before the new time that backward Euler evaluates the forcing at, and backward
@@ -334,11 +331,11 @@ void PetersHeInflow::advance(const Vec3& u, const std::vector<double>& thrust,
     tau_c_(ic) = tc * c - ts * sn;
     tau_s_(is) = ts * c + tc * sn;
   }
-  rhs_c_ = Mc_.cwiseProduct(a_) * odt + 0.5 * tau_c_;
-  a_ = lu_c_.solve(rhs_c_);
-  if (b_.size() > 0) {
-    rhs_s_ = Ms_.cwiseProduct(b_) * odt + 0.5 * tau_s_;
-    b_ = lu_s_.solve(rhs_s_);
+  rhs_c_ = Mc_.cwiseProduct(s_.alpha) * odt + 0.5 * tau_c_;
+  s_.alpha = lu_c_.solve(rhs_c_);
+  if (s_.beta.size() > 0) {
+    rhs_s_ = Ms_.cwiseProduct(s_.beta) * odt + 0.5 * tau_s_;
+    s_.beta = lu_s_.solve(rhs_s_);
   }
   cached_psi_ = std::numeric_limits<double>::quiet_NaN();  // the weighted states changed
 }

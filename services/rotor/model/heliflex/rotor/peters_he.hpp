@@ -68,7 +68,7 @@ class PetersHeInflow final : public InducedVelocity {
 
   int states() const { return static_cast<int>(cos_.size() + sin_.size()); }
   double lambda0() const;  // the uniform (momentum) part, sqrt(3) alpha_1^0
-  double skew_x() const { return X_; }
+  double skew_x() const { return s_.X; }
   // For the wake curvature: sqrt(3) alpha_1^0, sqrt(15/2) beta_2^1, sqrt(15/2) alpha_2^1 (their
   // shapes are 1 and r exactly; 0 for a state the model lacks), the one-revolution mean inflow,
   // the skew and the downstream direction.
@@ -107,7 +107,7 @@ class PetersHeInflow final : public InducedVelocity {
       v("lambda_mean", s.lambda_mean);
     }
   };
-  State state() const;
+  const State& state() const { return s_; }
   void set_state(const State& s);  // std::invalid_argument for another model's
 
  private:
@@ -121,13 +121,10 @@ class PetersHeInflow final : public InducedVelocity {
   // contiguous: the induced velocity at an element is one dot product with coef_, the pressure
   // projection of a blade's loads one product with its transpose.
   Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> phi_;
-  Eigen::VectorXd a_, b_, tau_c_, tau_s_, rhs_c_, rhs_s_, Mc_, Ms_, load_, proj_;
-  Eigen::VectorXd prev_tau_c_, prev_tau_s_;  // this step's pressure coefficients, kept
-  bool have_prev_tau_ = false;
+  Eigen::VectorXd tau_c_, tau_s_, rhs_c_, rhs_s_, Mc_, Ms_, load_, proj_;
   std::vector<double> cos_m_, sin_m_;
   Eigen::MatrixXd Lc_, Ls_, Lc_inv_, Ls_inv_, Ac_, As_;
   Eigen::PartialPivLU<Eigen::MatrixXd> lu_c_, lu_s_;
-  double X_ = -1, vt_ = -1, v_ = -1, odt_ = -1;
   // cos(m psi), sin(m psi) of the last azimuth asked for (every element of a blade shares it),
   // and the states weighted by them (alpha cos(m psi), then beta sin(m psi)); reset when the
   // states change.
@@ -139,9 +136,13 @@ class PetersHeInflow final : public InducedVelocity {
   std::vector<std::pair<std::size_t, std::size_t>> passage_;
   std::vector<std::pair<double, double>> passage_turn_;
   double passage_dt_ = -1;
-  double psi_wind_ = 0;                   // azimuth of the downstream direction in O
   Eigen::Index cos12_ = -1, sin12_ = -1;  // indices of the (1, 2) states, -1 if none
-  double lambda_mean_ = -1;               // lambda0 through a one-revolution lag (skew, mass flow)
+  // The state (alpha, beta; the pressure coefficients kept for the two-step mean; the (X, vt,
+  // v, odt) the matrices were built and factorised at (vt, v, odt -1 before); the downstream
+  // direction's azimuth in O; lambda0 through a one-revolution lag, -1 before the first step), held
+  // as the value stepped. The matrices, their factorisation and the azimuth caches above are
+  // functions of it or scratch.
+  State s_;
 };
 
 }  // namespace heliflex::rotor
