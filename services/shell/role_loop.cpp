@@ -29,31 +29,35 @@ RoleLoop::RoleLoop(Role role, const CommonCli& cli, double wait_config_s, FaultD
   const auto has = [&](const char* topic, Side side) {
     return takes_part(topic, role_party(role_), side, base);
   };
-  if (has(topic::kControlInputs, Side::kWriter))
-    controls_out_.emplace(node_, topic::kControlInputs, topic::kRepairControlInputs);
-  if (has(topic::kControlInputs, Side::kReader)) {
-    controls_in_.emplace(node_, topic::kControlInputs, topic::kRepairControlInputs);
+  // The step inputs (TopicRoute::repair): a port with its repair twin on each side this role
+  // takes; every consumer of a step input re-requests it, every producer answers re-requests.
+  const auto step_input = [&](const char* topic, Side side) {
+    return repair_of(topic) != nullptr && has(topic, side);
+  };
+  if (step_input(topic::kControlInputs, Side::kWriter))
+    controls_out_.emplace(node_, topic::kControlInputs, repair_of(topic::kControlInputs));
+  if (step_input(topic::kControlInputs, Side::kReader)) {
+    controls_in_.emplace(node_, topic::kControlInputs, repair_of(topic::kControlInputs));
     ws_.attach_condition(controls_in_->reader.condition());
     ws_.attach_condition(controls_in_->repair.condition());
   }
-  // Every consumer of a step input re-requests it; every producer answers re-requests.
   if (has(topic::kStepInputRequest, Side::kWriter))
     request_w_.emplace(node_, topic::kStepInputRequest, QosClass::kRepair);
   if (has(topic::kStepInputRequest, Side::kReader)) {
     request_r_.emplace(node_, topic::kStepInputRequest, QosClass::kRepair);
     ws_.attach_condition(request_r_->condition());
   }
-  if (has(topic::kRotorLoads, Side::kWriter))
-    loads_out_.emplace(node_, topic::kRotorLoads, topic::kRepairRotorLoads);
+  if (step_input(topic::kRotorLoads, Side::kWriter))
+    loads_out_.emplace(node_, topic::kRotorLoads, repair_of(topic::kRotorLoads));
   if (has(topic::kRotorState, Side::kWriter))
     rotor_state_w_.emplace(node_, topic::kRotorState, QosClass::kData);
   if (has(topic::kBladeLoads, Side::kWriter))
     blade_w_.emplace(node_, topic::kBladeLoads, QosClass::kData);
-  if (has(topic::kAirframeState, Side::kReader)) add_airframe_reader();
-  if (has(topic::kAirframeState, Side::kWriter))
-    airframe_out_.emplace(node_, topic::kAirframeState, topic::kRepairAirframeState);
-  if (has(topic::kRotorLoads, Side::kReader)) {
-    loads_in_.emplace(node_, topic::kRotorLoads, topic::kRepairRotorLoads);
+  if (step_input(topic::kAirframeState, Side::kReader)) add_airframe_reader();
+  if (step_input(topic::kAirframeState, Side::kWriter))
+    airframe_out_.emplace(node_, topic::kAirframeState, repair_of(topic::kAirframeState));
+  if (step_input(topic::kRotorLoads, Side::kReader)) {
+    loads_in_.emplace(node_, topic::kRotorLoads, repair_of(topic::kRotorLoads));
     ws_.attach_condition(loads_in_->reader.condition());
     ws_.attach_condition(loads_in_->repair.condition());
   }
@@ -76,7 +80,7 @@ RoleLoop::RoleLoop(Role role, const CommonCli& cli, double wait_config_s, FaultD
 }
 
 void RoleLoop::add_airframe_reader() {
-  airframe_in_.emplace(node_, topic::kAirframeState, topic::kRepairAirframeState);
+  airframe_in_.emplace(node_, topic::kAirframeState, repair_of(topic::kAirframeState));
   ws_.attach_condition(airframe_in_->reader.condition());
   ws_.attach_condition(airframe_in_->repair.condition());
 }

@@ -101,6 +101,37 @@ TEST(Topology, IdlReadmeTableHasEveryTopicWithItsTypeAndQos) {
     EXPECT_TRUE(table.count(topic)) << topic << " is in idl/README.md but not in topology.hpp";
 }
 
+// The step inputs (TopicRoute::repair) are the lockstep's data topics whose readers' steps wait
+// for them: each has a repair twin of its type, written by its writers and read by its
+// consumers among the services, and idl/README.md marks exactly them as read "(best effort)".
+TEST(Topology, StepInputsHaveTheirRepairTwinsAndAreReadBestEffort) {
+  const std::string readme = read_file("idl/README.md");
+  std::map<std::string, std::string> readers_cell;
+  const std::regex row("\\n\\| `(heliflex/[A-Za-z/]+)` \\|[^|]*\\|[^|]*\\|([^|]*)\\|");
+  for (auto it = std::sregex_iterator(readme.begin(), readme.end(), row);
+       it != std::sregex_iterator(); ++it)
+    readers_cell[(*it)[1]] = (*it)[2];
+  int inputs = 0;
+  for (const auto& r : kTopology) {
+    const bool best_effort = readers_cell[r.topic].find("(best effort)") != std::string::npos;
+    EXPECT_EQ(best_effort, r.repair != nullptr) << r.topic;
+    if (!r.repair) continue;
+    ++inputs;
+    EXPECT_EQ(r.qos, QosClass::kData) << r.topic;
+    const TopicRoute* twin = nullptr;
+    for (const auto& t : kTopology)
+      if (std::string(t.topic) == r.repair) twin = &t;
+    ASSERT_NE(twin, nullptr) << r.repair;
+    EXPECT_STREQ(twin->type, r.type);
+    EXPECT_EQ(twin->qos, QosClass::kRepair);
+    EXPECT_EQ(twin->writers, r.writers) << r.repair;
+    EXPECT_EQ(twin->readers, r.readers & party::kServices) << r.repair;
+    EXPECT_EQ(repair_of(r.topic), r.repair);
+  }
+  EXPECT_EQ(inputs, 3);  // ControlInputs, AirframeState, RotorLoads
+  EXPECT_EQ(repair_of(topic::kRotorState), nullptr);
+}
+
 // The matches an endpoint waits for before the run starts follow from the table and the run's
 // shape (docs/DESIGN.md's process table: who reads whom).
 TEST(Topology, RequiredMatchesFollowTheTableAndTheRunsShape) {

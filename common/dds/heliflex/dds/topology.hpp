@@ -68,6 +68,9 @@ struct TopicRoute {
   QosClass qos;
   unsigned writers;  // party:: bits
   unsigned readers;
+  // A step input (the step of each reader that takes part waits for its sample of the step;
+  // read best effort, docs/DESIGN.md §3): its repair twin. nullptr for every other topic.
+  const char* repair = nullptr;
 };
 
 // Who writes and reads what. A monitor reads every topic of the run but the checkpoint parts,
@@ -83,11 +86,12 @@ inline constexpr TopicRoute kTopology[] = {
     {topic::kPilotInput, "PilotInput", QosClass::kPilot, party::kPilot,
      party::kControls | party::kMonitor},
     {topic::kControlInputs, "ControlInputs", QosClass::kData, party::kControls,
-     party::kRotor | party::kAirframe | party::kMonitor},
+     party::kRotor | party::kAirframe | party::kMonitor, topic::kRepairControlInputs},
     {topic::kAirframeState, "AirframeState", QosClass::kData, party::kAirframe,
-     party::kSupervisor | party::kRotor | party::kControls | party::kMonitor},
+     party::kSupervisor | party::kRotor | party::kControls | party::kMonitor,
+     topic::kRepairAirframeState},
     {topic::kRotorLoads, "RotorLoads", QosClass::kData, party::kRotor,
-     party::kAirframe | party::kMonitor},
+     party::kAirframe | party::kMonitor, topic::kRepairRotorLoads},
     {topic::kRotorState, "RotorState", QosClass::kData, party::kRotor, party::kMonitor},
     {topic::kBladeLoads, "BladeLoads", QosClass::kData, party::kRotor, party::kMonitor},
     {topic::kStepInputRequest, "StepInputRequest", QosClass::kRepair, party::kServices,
@@ -167,6 +171,12 @@ constexpr int required_matches(std::string_view topic, unsigned party, Side side
       n += 1;
   }
   return n;
+}
+
+// The repair twin of a step input (TopicRoute::repair), nullptr if `topic` is not one.
+constexpr const char* repair_of(std::string_view topic) {
+  const TopicRoute* r = detail::find_route(topic);
+  return r ? r->repair : nullptr;
 }
 
 // An endpoint as messages name it: "ControlInputs writer", "repair RotorLoads reader",
