@@ -64,7 +64,8 @@ std::string script_safe(const std::string& json) {
 }
 
 // The values the page plots over time, as the frame has them (section, key; section "": the
-// frame's own); t first.
+// frame's own); t first. The one list: /history sends it to the page as `columns`, and the page
+// keeps and extends its history by it.
 constexpr std::array<std::tuple<const char*, const char*, const char*>, 14> kHistory{{
     {"t", "", "t"},
     {"step", "", "step"},
@@ -73,7 +74,7 @@ constexpr std::array<std::tuple<const char*, const char*, const char*>, 14> kHis
     {"r", "display", "r_deg_s"},
     {"roll", "display", "roll_deg"},
     {"pitch", "display", "pitch_deg"},
-    {"thrust", "rotor", "thrust_n"},
+    {"thrust", "rotor", "thrust_kn"},
     {"power", "rotor", "power_kw"},
     {"theta0", "controls", "theta0_deg"},
     {"theta1s", "controls", "theta1s_deg"},
@@ -118,10 +119,13 @@ class FrameStore {
     }
     cv_.notify_all();
   }
-  // The history as JSON columns by kHistory's names, as the page keeps it (gaps as null).
+  // The history as JSON columns by kHistory's names, as the page keeps it (gaps as null), and
+  // `columns`: kHistory itself ([name, section, key] each).
   std::string history() const {
     std::lock_guard<std::mutex> lk(mu_);
     nlohmann::json h;
+    h["columns"] = nlohmann::json::array();
+    for (const auto& [name, section, key] : kHistory) h["columns"].push_back({name, section, key});
     for (std::size_t i = 0; i < kHistory.size(); ++i) {
       nlohmann::json col = nlohmann::json::array();
       for (const auto& point : history_)
@@ -834,6 +838,7 @@ nlohmann::json view_frame(const ViewSamples& s) {
   if (l)
     f["rotor"] = {{"step", l->step},
                   {"thrust_n", l->thrust},
+                  {"thrust_kn", l->thrust / 1000},
                   {"torque_nm", l->torque},
                   {"power_kw", l->power / 1000}};
   return f;

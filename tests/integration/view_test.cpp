@@ -283,6 +283,16 @@ TEST_F(View, ReplayPlaysARecordedRun) {
   EXPECT_DOUBLE_EQ(h["t"].back().get<double>(), af.at(400)[1]);
   EXPECT_DOUBLE_EQ(h["t"].front().get<double>(), af.at(0)[1]);  // 0.8 s: all of it from step 0
   EXPECT_DOUBLE_EQ(h["p"].back().get<double>(), af.at(400)[8] * kDeg);
+  // The list of plotted values comes with them: a column for each, each found in the frame.
+  ASSERT_TRUE(h["columns"].is_array());
+  EXPECT_EQ(h["columns"][0], nlohmann::json::array({"t", "", "t"}));
+  const auto frame = get_json("/state");
+  for (const auto& col : h["columns"]) {
+    const std::string name = col[0], section = col[1], key = col[2];
+    EXPECT_EQ(h[name].size(), h["t"].size()) << name;
+    const auto& from = section.empty() ? frame : frame[section];
+    EXPECT_TRUE(from.contains(key)) << name << ": the frame has no " << section << "." << key;
+  }
   // Stick positions and trim marks from the run folder's scenario.yaml and aircraft file.
   const auto trim = trim_deg(dir_ / "sim");
   const auto ct = rows(dir_ / "sim" / "controls.csv");  // step,t,theta0,theta1s,theta1c,...
