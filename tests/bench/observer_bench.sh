@@ -4,6 +4,7 @@
 # conditions interleaved run by run. Times things: not a ctest test.
 #   none       only the services and the supervisor
 #   reliable   heliflex-monitor (RELIABLE readers, records everything)
+#   reliable-hdf5  heliflex-monitor --format hdf5 (the same, recording HDF5 instead of CSV)
 #   besteffort heliflex-monitor --best-effort
 #   stopped    heliflex-monitor, SIGSTOPped once it has recorded 200 steps
 #   killed     heliflex-monitor, SIGKILLed once it has recorded 200 steps
@@ -34,7 +35,7 @@ while [ $# -gt 0 ]; do
     *) echo "observer_bench.sh: unknown argument '$1' (see the header of $0)" >&2; exit 2 ;;
   esac
 done
-conditions="${HELIFLEX_OBSERVER_CONDITIONS:-none reliable besteffort stopped killed fastdds-never cyclone cyclone-never view}"
+conditions="${HELIFLEX_OBSERVER_CONDITIONS:-none reliable reliable-hdf5 besteffort stopped killed fastdds-never cyclone cyclone-never view}"
 [ -x "$bin/heliflex-cyclone-reader" ] || conditions="none reliable besteffort stopped killed fastdds-never view"
 work="$(mktemp -d /tmp/heliflex-observer-bench.XXXXXX)"
 pids=()
@@ -71,6 +72,7 @@ one_run() {  # one_run CONDITION OUT -> prints the CTR
   done
   case "$c" in
     reliable|stopped|killed) "$bin/heliflex-monitor" --domain "$d" --out "$out/rec" >"$out/monitor.log" 2>&1 & obs=$! ;;
+    reliable-hdf5) "$bin/heliflex-monitor" --domain "$d" --format hdf5 --out "$out/rec" >"$out/monitor.log" 2>&1 & obs=$! ;;
     besteffort) "$bin/heliflex-monitor" --domain "$d" --best-effort --out "$out/rec" >"$out/monitor.log" 2>&1 & obs=$! ;;
     cyclone) CYCLONEDDS_URI="file://$work/cyclone.xml" "$bin/heliflex-cyclone-reader" "$d" reliable volatile 1 take $((duration + 10)) >"$out/cyclone.log" 2>&1 & obs=$! ;;
     cyclone-never) CYCLONEDDS_URI="file://$work/cyclone.xml" "$bin/heliflex-cyclone-reader" "$d" reliable volatile 0 never $((duration + 10)) >"$out/cyclone.log" 2>&1 & obs=$! ;;
@@ -81,7 +83,7 @@ one_run() {  # one_run CONDITION OUT -> prints the CTR
   if [ -n "$obs" ]; then pids+=("$obs"); fi
   sleep 1
   local req=()
-  case "$c" in reliable|besteffort|stopped|killed) req=(--require-monitor) ;; esac
+  case "$c" in reliable|reliable-hdf5|besteffort|stopped|killed) req=(--require-monitor) ;; esac
   "$bin/heliflex-supervisor" --domain "$d" --scenario "$work/s.yaml" --out "$out" "${req[@]}" >"$out/supervisor.log" 2>&1 &
   local sup=$!
   if [ "$c" = stopped ] || [ "$c" = killed ]; then
