@@ -4,49 +4,42 @@ file(MAKE_DIRECTORY ${HELIFLEX_TEST_TMP})
 if(HELIFLEX_BUILD_TESTS)
 include(GoogleTest)
 
-add_executable(unit_tests unit/config_test.cpp unit/controls_test.cpp unit/report_test.cpp
+# A GoogleTest binary of in-process tests: heliflex_gtest(TARGET LABEL L TIMEOUT S LINK libs...
+# SOURCES files...) builds it with the warnings and HELIFLEX_SOURCE_DIR (tests read the tree's
+# data files by it) and registers each test with ctest under the label.
+function(heliflex_gtest target)
+  cmake_parse_arguments(T "" "LABEL;TIMEOUT" "LINK;SOURCES" ${ARGN})
+  add_executable(${target} ${T_SOURCES})
+  target_link_libraries(${target} PRIVATE ${T_LINK} GTest::gtest_main)
+  target_compile_definitions(${target} PRIVATE HELIFLEX_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  target_compile_options(${target} PRIVATE ${HELIFLEX_WARNINGS})
+  gtest_discover_tests(${target} PROPERTIES LABELS ${T_LABEL} TIMEOUT ${T_TIMEOUT})
+endfunction()
+
+heliflex_gtest(unit_tests LABEL unit TIMEOUT 60 LINK heliflex_models
+  SOURCES unit/config_test.cpp unit/controls_test.cpp unit/report_test.cpp
   unit/blade_file_test.cpp unit/airfoil_table_test.cpp unit/multiblade_test.cpp
   unit/schema_test.cpp unit/recorder_test.cpp unit/state_test.cpp)
-target_link_libraries(unit_tests PRIVATE heliflex_models GTest::gtest_main)
-target_compile_definitions(unit_tests PRIVATE HELIFLEX_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-target_compile_options(unit_tests PRIVATE ${HELIFLEX_WARNINGS})
-gtest_discover_tests(unit_tests PROPERTIES LABELS unit TIMEOUT 60)
 
 # The topic table against make-certs.sh and idl/README.md (header only: no DDS linked).
-add_executable(topology_tests unit/topology_test.cpp)
+heliflex_gtest(topology_tests LABEL unit TIMEOUT 60 SOURCES unit/topology_test.cpp)
 target_include_directories(topology_tests PRIVATE ${CMAKE_SOURCE_DIR}/common/dds)
-target_link_libraries(topology_tests PRIVATE GTest::gtest_main)
-target_compile_definitions(topology_tests PRIVATE HELIFLEX_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-target_compile_options(topology_tests PRIVATE ${HELIFLEX_WARNINGS})
-gtest_discover_tests(topology_tests PROPERTIES LABELS unit TIMEOUT 60)
 
-add_executable(message_fields_tests unit/message_fields_test.cpp)
-target_link_libraries(message_fields_tests PRIVATE heliflex_shell GTest::gtest_main)
-target_compile_options(message_fields_tests PRIVATE ${HELIFLEX_WARNINGS})
-gtest_discover_tests(message_fields_tests PROPERTIES LABELS unit TIMEOUT 60)
-
-add_executable(min_separation_filter_tests unit/min_separation_filter_test.cpp)
-target_link_libraries(min_separation_filter_tests PRIVATE heliflex_dds GTest::gtest_main)
-target_compile_options(min_separation_filter_tests PRIVATE ${HELIFLEX_WARNINGS})
-gtest_discover_tests(min_separation_filter_tests PROPERTIES LABELS unit TIMEOUT 60)
+heliflex_gtest(message_fields_tests LABEL unit TIMEOUT 60 LINK heliflex_shell
+  SOURCES unit/message_fields_test.cpp)
+heliflex_gtest(min_separation_filter_tests LABEL unit TIMEOUT 60 LINK heliflex_dds
+  SOURCES unit/min_separation_filter_test.cpp)
 
 # Live and replayed controls, heliflex-stick's script and device mapping (SDL's virtual joystick).
-add_executable(pilot_tests unit/pilot_test.cpp)
-target_link_libraries(pilot_tests PRIVATE heliflex_stick GTest::gtest_main)
-target_compile_definitions(pilot_tests PRIVATE HELIFLEX_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-target_compile_options(pilot_tests PRIVATE ${HELIFLEX_WARNINGS})
-gtest_discover_tests(pilot_tests PROPERTIES LABELS unit TIMEOUT 60)
+heliflex_gtest(pilot_tests LABEL unit TIMEOUT 60 LINK heliflex_stick SOURCES unit/pilot_test.cpp)
 
-add_executable(validation_tests validation/two_mass_test.cpp validation/modes_test.cpp
+heliflex_gtest(validation_tests LABEL validation TIMEOUT 120 LINK heliflex_models
+  SOURCES validation/two_mass_test.cpp validation/modes_test.cpp
   validation/airframe_test.cpp validation/rotor_numerics_test.cpp validation/kinematics_test.cpp
   validation/loads_test.cpp validation/elastic_rotor_test.cpp validation/rotor_aero_test.cpp
   validation/trim_test.cpp validation/leishman_beddoes_test.cpp
   validation/peters_he_test.cpp validation/atmosphere_test.cpp validation/section_test.cpp
   validation/wake_curvature_test.cpp)
-target_link_libraries(validation_tests PRIVATE heliflex_models GTest::gtest_main)
-target_compile_definitions(validation_tests PRIVATE HELIFLEX_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-target_compile_options(validation_tests PRIVATE ${HELIFLEX_WARNINGS})
-gtest_discover_tests(validation_tests PROPERTIES LABELS validation TIMEOUT 120)
 
 # Tests that start real processes (tests/support/process.hpp): the binaries they run are built
 # first; their temporary folders are under HELIFLEX_TEST_TMP.
@@ -94,15 +87,9 @@ target_link_libraries(security_tests PRIVATE PkgConfig::HTTPLIB)
 gtest_discover_tests(security_tests PROPERTIES LABELS integration TIMEOUT 240
   RUN_SERIAL ON)
 
-add_executable(alloc_tests unit/no_alloc_test.cpp)
-target_link_libraries(alloc_tests PRIVATE heliflex_models GTest::gtest_main)
-target_compile_options(alloc_tests PRIVATE ${HELIFLEX_WARNINGS})
-gtest_discover_tests(alloc_tests PROPERTIES LABELS unit TIMEOUT 60)
+heliflex_gtest(alloc_tests LABEL unit TIMEOUT 60 LINK heliflex_models SOURCES unit/no_alloc_test.cpp)
 
-add_executable(dds_unit_tests unit/stale_shm_test.cpp)
-target_link_libraries(dds_unit_tests PRIVATE heliflex_dds GTest::gtest_main)
-target_compile_options(dds_unit_tests PRIVATE ${HELIFLEX_WARNINGS})
-gtest_discover_tests(dds_unit_tests PROPERTIES LABELS unit TIMEOUT 60)
+heliflex_gtest(dds_unit_tests LABEL unit TIMEOUT 60 LINK heliflex_dds SOURCES unit/stale_shm_test.cpp)
 
 # heliflex-qos-reader: a foreign Fast DDS subscriber with any reader QoS (observer tests).
 add_executable(heliflex-qos-reader support/qos_reader_main.cpp)
