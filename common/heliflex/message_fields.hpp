@@ -10,10 +10,10 @@
 //
 // with each field's name (the IDL member's), the member, and its CSV columns (one name per
 // value, comma-separated) and unit. That one list feeds the checkpoint archive of the step
-// inputs (state_archive.hpp ignores the columns), the finiteness check of a received sample, the CSV and HDF5 columns and
-// rows of the recorder, and the reading of a recorded row. The conversions to and from the IDL
-// types (services/shell/convert.cpp) are written out, and a test fills every field of the list
-// with its own value and checks that they survive the round trip.
+// inputs (state_archive.hpp ignores the columns), the finiteness check of a received sample, the
+// CSV and HDF5 columns and rows of the recorder, and the reading of a recorded row. The conversions
+// to and from the IDL types (services/shell/convert.cpp) are written out, and a test fills every
+// field of the list with its own value and checks that they survive the round trip.
 // RotorStateSample and BladeLoadsSample have fields whose length the model sets (the inflow
 // and modal states; the blade stations): their columns are named with "{}" for the index
 // ("inflow_{}" gives inflow_0, inflow_1, ...), and their headers come from a sized sample. A
@@ -27,6 +27,7 @@
 #include <concepts>
 #include <cstddef>
 #include <cstdint>
+#include <ranges>
 #include <string>
 #include <string_view>
 #include <type_traits>
@@ -51,89 +52,70 @@ struct Interleaved {
 };
 
 namespace detail {
+// A field's kinds: an integer (recorded without a fraction; HDF5 integers), a double, a sequence
+// of doubles (std::array or a sized std::vector), or Interleaved sequences.
+template <class T>
+concept Doubles = std::ranges::sized_range<T> &&
+                  std::same_as < std::ranges::range_value_t<std::remove_cvref_t<T>>,
+double > ;
+
 // The values of a field, as doubles (an integer field as its value).
-inline void values_of(std::int64_t x, std::vector<double>& out) {
+template <std::integral T>
+void values_of(T x, std::vector<double>& out) {
   out.push_back(static_cast<double>(x));
 }
 inline void values_of(double x, std::vector<double>& out) {
   out.push_back(x);
 }
-inline void values_of(int x, std::vector<double>& out) {
-  out.push_back(static_cast<double>(x));
-}
-inline void values_of(const std::vector<double>& x, std::vector<double>& out) {
-  out.insert(out.end(), x.begin(), x.end());
+template <Doubles R>
+void values_of(const R& x, std::vector<double>& out) {
+  out.insert(out.end(), std::ranges::begin(x), std::ranges::end(x));
 }
 template <class V, std::size_t N>
 void values_of(const Interleaved<V, N>& x, std::vector<double>& out) {
   for (std::size_t i = 0; i < x.seqs[0]->size(); ++i)
     for (const V* s : x.seqs) out.push_back((*s)[i]);
 }
-template <std::size_t N>
-void values_of(const std::array<double, N>& x, std::vector<double>& out) {
-  out.insert(out.end(), x.begin(), x.end());
-}
-inline std::size_t count_of(std::int64_t) {
+
+template <class T>
+requires std::integral<T> || std::same_as<T, double> std::size_t count_of(T) {
   return 1;
 }
-inline std::size_t count_of(double) {
-  return 1;
-}
-inline std::size_t count_of(int) {
-  return 1;
-}
-inline std::size_t count_of(const std::vector<double>& x) {
-  return x.size();
+template <Doubles R>
+std::size_t count_of(const R& x) {
+  return std::ranges::size(x);
 }
 template <class V, std::size_t N>
 std::size_t count_of(const Interleaved<V, N>& x) {
   return N * x.seqs[0]->size();
 }
-// Whether a value is an integer column (recorded without a fraction; HDF5 integers).
-template <class T>
-constexpr bool is_integer_field =
-    std::is_same_v<std::remove_cv_t<T>, std::int64_t> || std::is_same_v<std::remove_cv_t<T>, int>;
-template <std::size_t N>
-std::size_t count_of(const std::array<double, N>&) {
-  return N;
-}
-inline bool finite(std::int64_t) {
-  return true;
-}
-inline bool finite(int) {
+
+template <std::integral T>
+bool finite(T) {
   return true;
 }
 inline bool finite(double x) {
   return std::isfinite(x);
 }
-inline bool finite(const std::vector<double>& x) {
-  for (double v : x)
-    if (!std::isfinite(v)) return false;
-  return true;
+template <Doubles R>
+bool finite(const R& x) {
+  return std::ranges::all_of(x, [](double v) { return std::isfinite(v); });
 }
 template <class V, std::size_t N>
 bool finite(const Interleaved<V, N>& x) {
-  for (const V* s : x.seqs)
-    if (!finite(*s)) return false;
-  return true;
+  return std::ranges::all_of(x.seqs, [](const V* s) { return finite(*s); });
 }
-template <std::size_t N>
-bool finite(const std::array<double, N>& x) {
-  for (double v : x)
-    if (!std::isfinite(v)) return false;
-  return true;
-}
-inline void assign(std::int64_t& x, const double* v) {
-  x = static_cast<std::int64_t>(v[0]);
-}
-inline void assign(int& x, const double* v) {
-  x = static_cast<int>(v[0]);
+
+template <std::integral T>
+void assign(T& x, const double* v) {
+  x = static_cast<T>(v[0]);
 }
 inline void assign(double& x, const double* v) {
   x = v[0];
 }
-inline void assign(std::vector<double>& x, const double* v) {  // x is sized
-  for (std::size_t i = 0; i < x.size(); ++i) x[i] = v[i];
+template <Doubles R>
+void assign(R& x, const double* v) {  // a vector is sized
+  std::copy_n(v, std::ranges::size(x), std::ranges::begin(x));
 }
 template <std::size_t N>
 void assign(Interleaved<std::vector<double>, N>& x, const double* v) {
@@ -176,13 +158,6 @@ inline void append_columns(std::string& h, const Columns& c, std::size_t count) 
     }
   }
 }
-template <std::size_t N>
-void assign(std::array<double, N>& x, const double* v) {
-  for (std::size_t i = 0; i < N; ++i) x[i] = v[i];
-}
-}  // namespace detail
-
-namespace detail {
 struct NullVisitor {
   template <class T>
   void operator()(std::string_view, T&, const Columns&) {}
@@ -217,7 +192,7 @@ std::vector<std::size_t> integer_columns(const S& s) {
   std::vector<std::size_t> out;
   std::size_t at = 0;
   auto visit = [&](std::string_view, const auto& x, const Columns&) {
-    if constexpr (detail::is_integer_field<std::remove_cvref_t<decltype(x)>>) out.push_back(at);
+    if constexpr (std::integral<std::remove_cvref_t<decltype(x)>>) out.push_back(at);
     at += detail::count_of(x);
   };
   S::fields(visit, s);

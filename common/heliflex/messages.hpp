@@ -171,9 +171,7 @@ struct RotorOutput {
 // True if every value is finite.
 template <std::size_t N>
 bool all_finite(const std::array<double, N>& a) {
-  for (double x : a)
-    if (!std::isfinite(x)) return false;
-  return true;
+  return detail::finite(a);
 }
 // True if every floating-point field of a step input is finite. A DDS service rejects and
 // counts a received sample that is not; a model that produces one has diverged.

@@ -35,9 +35,9 @@ RoleLoop::RoleLoop(Role role, const CommonCli& cli, double wait_config_s, FaultD
     return repair_of(topic) != nullptr && has(topic, side);
   };
   if (step_input(topic::kControlInputs, Side::kWriter))
-    controls_out_.emplace(node_, topic::kControlInputs, repair_of(topic::kControlInputs));
+    controls_out_.emplace(node_, topic::kControlInputs);
   if (step_input(topic::kControlInputs, Side::kReader)) {
-    controls_in_.emplace(node_, topic::kControlInputs, repair_of(topic::kControlInputs));
+    controls_in_.emplace(node_, topic::kControlInputs);
     ws_.attach_condition(controls_in_->reader.condition());
     ws_.attach_condition(controls_in_->repair.condition());
   }
@@ -47,17 +47,16 @@ RoleLoop::RoleLoop(Role role, const CommonCli& cli, double wait_config_s, FaultD
     request_r_.emplace(node_, topic::kStepInputRequest, QosClass::kRepair);
     ws_.attach_condition(request_r_->condition());
   }
-  if (step_input(topic::kRotorLoads, Side::kWriter))
-    loads_out_.emplace(node_, topic::kRotorLoads, repair_of(topic::kRotorLoads));
+  if (step_input(topic::kRotorLoads, Side::kWriter)) loads_out_.emplace(node_, topic::kRotorLoads);
   if (has(topic::kRotorState, Side::kWriter))
     rotor_state_w_.emplace(node_, topic::kRotorState, QosClass::kData);
   if (has(topic::kBladeLoads, Side::kWriter))
     blade_w_.emplace(node_, topic::kBladeLoads, QosClass::kData);
   if (step_input(topic::kAirframeState, Side::kReader)) add_airframe_reader();
   if (step_input(topic::kAirframeState, Side::kWriter))
-    airframe_out_.emplace(node_, topic::kAirframeState, repair_of(topic::kAirframeState));
+    airframe_out_.emplace(node_, topic::kAirframeState);
   if (step_input(topic::kRotorLoads, Side::kReader)) {
-    loads_in_.emplace(node_, topic::kRotorLoads, repair_of(topic::kRotorLoads));
+    loads_in_.emplace(node_, topic::kRotorLoads);
     ws_.attach_condition(loads_in_->reader.condition());
     ws_.attach_condition(loads_in_->repair.condition());
   }
@@ -80,7 +79,7 @@ RoleLoop::RoleLoop(Role role, const CommonCli& cli, double wait_config_s, FaultD
 }
 
 void RoleLoop::add_airframe_reader() {
-  airframe_in_.emplace(node_, topic::kAirframeState, repair_of(topic::kAirframeState));
+  airframe_in_.emplace(node_, topic::kAirframeState);
   ws_.attach_condition(airframe_in_->reader.condition());
   ws_.attach_condition(airframe_in_->repair.condition());
 }
@@ -263,29 +262,17 @@ std::string RoleLoop::unmatched_endpoints() const {
   need(topic::kStepInputRequest, Side::kReader, request_r_->matched());
   if (request_w_) need(topic::kStepInputRequest, Side::kWriter, request_w_->matched());
   // A step input and its repair twin (the port's primary endpoint and its repair endpoint).
-  const auto stepped = [&](const char* topic, const char* repair, Side side, int primary,
-                           int repairs) {
-    need(topic, side, primary);
-    need(repair, side, repairs);
+  const auto stepped = [&](const auto& port, Side side) {
+    if (!port) return;
+    need(port->topic, side, port->matched());
+    need(repair_of(port->topic), side, port->repair.matched());
   };
-  if (controls_out_)
-    stepped(topic::kControlInputs, topic::kRepairControlInputs, Side::kWriter,
-            controls_out_->writer.matched(), controls_out_->repair.matched());
-  if (controls_in_)
-    stepped(topic::kControlInputs, topic::kRepairControlInputs, Side::kReader,
-            controls_in_->reader.matched(), controls_in_->repair.matched());
-  if (airframe_out_)
-    stepped(topic::kAirframeState, topic::kRepairAirframeState, Side::kWriter,
-            airframe_out_->writer.matched(), airframe_out_->repair.matched());
-  if (airframe_in_)
-    stepped(topic::kAirframeState, topic::kRepairAirframeState, Side::kReader,
-            airframe_in_->reader.matched(), airframe_in_->repair.matched());
-  if (loads_out_)
-    stepped(topic::kRotorLoads, topic::kRepairRotorLoads, Side::kWriter,
-            loads_out_->writer.matched(), loads_out_->repair.matched());
-  if (loads_in_)
-    stepped(topic::kRotorLoads, topic::kRepairRotorLoads, Side::kReader,
-            loads_in_->reader.matched(), loads_in_->repair.matched());
+  stepped(controls_out_, Side::kWriter);
+  stepped(controls_in_, Side::kReader);
+  stepped(airframe_out_, Side::kWriter);
+  stepped(airframe_in_, Side::kReader);
+  stepped(loads_out_, Side::kWriter);
+  stepped(loads_in_, Side::kReader);
   if (rotor_state_w_) need(topic::kRotorState, Side::kWriter, rotor_state_w_->matched());
   if (blade_w_) need(topic::kBladeLoads, Side::kWriter, blade_w_->matched());
   return out;

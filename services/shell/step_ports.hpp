@@ -15,6 +15,7 @@
 
 #include "heliflex/dds/convert.hpp"
 #include "heliflex/dds/node.hpp"
+#include "heliflex/dds/topology.hpp"
 #include "heliflex/messages.hpp"
 
 namespace heliflex::dds::role_shell {
@@ -51,12 +52,14 @@ class StepRing {
 template <class S, class Msg, class PST>
 struct InputPort {
   using Sample = S;
-  InputPort(Node& n, const char* t, const char* repair_topic)
+  // `t`: a step input of the topic table (repair_of(t) is its twin).
+  explicit InputPort(Node& n, const char* t)
       : topic(t),
         reader(n, t, QosClass::kData, /*best_effort=*/true),
-        repair(n, repair_topic, QosClass::kRepair) {
+        repair(n, repair_of(t), QosClass::kRepair) {
     ring.clear();
   }
+  int matched() const { return reader.matched(); }  // the step's own (best-effort) reader
   const char* topic;
   Reader<Msg, PST> reader;
   Reader<Msg, PST> repair;
@@ -73,15 +76,13 @@ struct InputPort {
 // step (so that a re-request within the last 512 steps can be answered).
 template <class S, class Msg, class PST>
 struct OutputPort {
-  OutputPort(Node& n, const char* t, const char* repair_topic)
-      : topic(t),
-        repair_topic(repair_topic),
-        writer(n, t, QosClass::kData),
-        repair(n, repair_topic, QosClass::kRepair) {
+  explicit OutputPort(Node& n, const char* t)
+      : topic(t), writer(n, t, QosClass::kData), repair(n, repair_of(t), QosClass::kRepair) {
     history.clear();
     writer.track_matches();  // which processes' readers each has found (a restart's, §7)
     repair.track_matches();
   }
+  int matched() const { return writer.matched(); }
   // Both writers have found the readers of the participant `p`.
   bool reaches(const eprosima::fastrtps::rtps::GuidPrefix_t& p) const {
     return writer.matched_participant(p) && repair.matched_participant(p);
@@ -103,7 +104,6 @@ struct OutputPort {
     return true;
   }
   const char* topic;
-  const char* repair_topic;
   Writer<Msg, PST> writer;
   Writer<Msg, PST> repair;
   StepRing<S> history;

@@ -4,11 +4,10 @@
 // name with exit 2.
 #include <gtest/gtest.h>
 
-#include <iostream>
-
 #include <csignal>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <sstream>
 
 #include "heliflex/errors.hpp"
@@ -280,7 +279,8 @@ TEST_F(Restart, KilledRotorRejoinsAtTheLastCheckpointAndTheRecordingIsUndisturbe
   ASSERT_EQ(rep["restarts"].size(), 1u) << rep.dump();
   const auto& x = rep["restarts"][0];
   std::cout << "restart: " << x.dump() << "\nrepaired inputs:";
-  for (const auto& s : rep["services"]) std::cout << " " << s["name"] << " " << s["repaired_inputs"];
+  for (const auto& s : rep["services"])
+    std::cout << " " << s["name"] << " " << s["repaired_inputs"];
   std::cout << "\n";
   EXPECT_EQ(x["service"], "rotor");
   EXPECT_EQ(x["rolled_back_to"], 1000) << x.dump();

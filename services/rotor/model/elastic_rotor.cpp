@@ -99,9 +99,7 @@ ElasticRotor::ElasticRotor(const BladeDefinition& blade, const RotorConfig& cfg)
 
 void ElasticRotor::set_state(int blade, const Eigen::VectorXd& q, const Eigen::VectorXd& q_dot) {
   const auto b = static_cast<std::size_t>(blade);
-  state_.response[b].q = q;
-  state_.response[b].q_dot = q_dot;
-  state_.response[b].count = 0;  // the forcing history restarts
+  ModalResponse::reset(state_.response[b], q, q_dot);  // the forcing history restarts
   state_.last_forcing[b].setZero();
   state_.pending = false;
 }

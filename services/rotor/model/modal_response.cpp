@@ -68,10 +68,10 @@ ModalResponse::ModalResponse(const Eigen::VectorXd& omega, const Eigen::VectorXd
   }
 }
 
-void ModalResponse::reset(const Eigen::VectorXd& q, const Eigen::VectorXd& q_dot) {
-  s_.q = q;
-  s_.q_dot = q_dot;
-  s_.count = 0;
+void ModalResponse::reset(State& s, const Eigen::VectorXd& q, const Eigen::VectorXd& q_dot) {
+  s.q = q;
+  s.q_dot = q_dot;
+  s.count = 0;
 }
 
 bool ModalResponse::fits(const State& s, Eigen::Index n) {

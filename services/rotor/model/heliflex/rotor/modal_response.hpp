@@ -56,7 +56,8 @@ class ModalResponse {
   ModalResponse(const Eigen::VectorXd& omega, const Eigen::VectorXd& zeta, double h);
   int size() const { return static_cast<int>(p_.omega.size()); }
   // Sets q and q' and forgets the forcing history (a test fixture's start).
-  void reset(const Eigen::VectorXd& q, const Eigen::VectorXd& q_dot);
+  void reset(const Eigen::VectorXd& q, const Eigen::VectorXd& q_dot) { reset(s_, q, q_dot); }
+  static void reset(State& s, const Eigen::VectorXd& q, const Eigen::VectorXd& q_dot);
   // Supplies forcing known from before the restart: past[0] = Q(t - h), past[1] = Q(t - 2h), ...
   // (at most 4 used), so that the first steps are as accurate as the later ones.
   void prime_history(const std::vector<Eigen::VectorXd>& past);
