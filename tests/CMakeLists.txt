@@ -157,6 +157,10 @@ target_include_directories(dds_pingpong_bench PRIVATE support)
 target_compile_definitions(dds_pingpong_bench PRIVATE HELIFLEX_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
 target_link_libraries(dds_pingpong_bench PRIVATE heliflex_dds)
 target_compile_options(dds_pingpong_bench PRIVATE ${HELIFLEX_WARNINGS})
+# The bench itself is run by hand; this runs every configuration once, briefly (domains 224-230).
+add_test(NAME bench.dds_pingpong_every_configuration
+         COMMAND dds_pingpong_bench --round-trips 200 --repeats 1 --domain 224)
+set_tests_properties(bench.dds_pingpong_every_configuration PROPERTIES LABELS integration TIMEOUT 120)
 
 add_executable(pilot_latency_bench bench/pilot_latency_bench.cpp)
 target_link_libraries(pilot_latency_bench PRIVATE heliflex_shell)

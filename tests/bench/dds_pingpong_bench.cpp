@@ -1,25 +1,43 @@
-// The floor under the lockstep: Fast DDS round trips between two processes with heliflex's own
-// participant setup (built-in local profile, shared memory) and its lockstep-data QoS
-// (QosClass::kData), one AirframeState-sized sample each way, no model and no supervisor.
-// A lockstep step is two such hops (rotor loads to the airframe, airframe state back), so a
-// round trip here is what a step cannot go below. Two ways of waking for the sample: a WaitSet
-// on the reader's status condition in the main thread (as the services do), and answering from
-// the reader's listener on Fast DDS's receiving thread (one thread wake-up less per hop).
+// The floor under the lockstep: a two-process ping-pong with a pipe (the machine's floor) and
+// with Fast DDS 2.9.1 in every configuration its documentation offers for this path, in the
+// same run, interleaved: reliable or best-effort readers (the writer always RELIABLE, as
+// heliflex keeps it), shared memory, loopback UDP or data-sharing, the echo answering from the
+// reader's listener (on Fast DDS's receiving thread, as rotor and airframe compute their step)
+// or from a user thread woken by a WaitSet, and a best-effort writer. One AirframeState sample
+// (a bounded type: data-sharing can carry it) each way, no model and no supervisor.
 //
-//   dds_pingpong_bench [--round-trips N] [--domain D]     prints a table (domains D, D + 1)
-//   dds_pingpong_bench --pong waitset|listener --domain D (the echo process, started by the bench)
+// A lockstep step is one such round trip (the rotor's loads to the airframe, the airframe's
+// state back), so the best row here is what a step cannot go below on this machine.
+//
+// Both sides answer in listeners: the pinging side writes ping k + 1 from its listener when
+// pong k arrives, and a round trip is the time between two pongs (as the supervisor times a
+// step, from one completion to the next). A best-effort sample that is lost stalls the chain;
+// the main thread then writes the ping again after 100 ms, and the row counts it.
+//
+//   dds_pingpong_bench [--round-trips N] [--repeats R] [--domain D]    prints the table (domains
+//       D to D + 7); exits 1 if a configuration failed
+//   dds_pingpong_bench --pong CONFIG --domain D          the echo process (started by the bench)
 #include <spdlog/spdlog.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <condition_variable>
 #include <cstdio>
 #include <cstdlib>
+#include <fastdds/dds/core/condition/WaitSet.hpp>
+#include <fastdds/dds/topic/Topic.hpp>
+#include <map>
+#include <mutex>
+#include <stdexcept>
 #include <string>
 #include <thread>
 #include <vector>
 
 #include "heliflex/dds/node.hpp"
+#include "heliflex/report.hpp"
 #include "process.hpp"
 
 using namespace heliflex::dds;
@@ -27,145 +45,384 @@ using Clock = std::chrono::steady_clock;
 
 namespace {
 
-using StateWriter = Writer<heliflex::AirframeState, heliflex::AirframeStatePubSubType>;
-using StateReader = Reader<heliflex::AirframeState, heliflex::AirframeStatePubSubType>;
 constexpr const char* kPing = "bench/Ping";
 constexpr const char* kPong = "bench/Pong";
 
-DdsOptions options(int domain) {
-  DdsOptions o;
-  o.domain_id = domain;
-  o.transport = "shm";
-  return o;
+struct Config {
+  const char* name;
+  const char* transport;  // Node's built-in profile: "shm" (shared memory + loopback UDP), "udp"
+  bool reliable_reader;
+  bool data_sharing;
+  bool waitset_echo;  // the echo answers from a WaitSet thread instead of its listener
+  bool best_effort_writer = false;
+};
+
+// What heliflex's lockstep uses is the second row (docs/DESIGN.md §3).
+const Config kConfigs[] = {
+    {"reliable reader, shm, listener", "shm", true, false, false},
+    {"best-effort reader, shm, listener (heliflex --transport shm)", "shm", false, false, false},
+    {"best-effort reader, shm, WaitSet echo", "shm", false, false, true},
+    {"best-effort reader, udp, listener (heliflex default)", "udp", false, false, false},
+    {"best-effort reader, data-sharing, listener", "shm", false, true, false},
+    {"reliable reader, data-sharing, listener", "shm", true, true, false},
+    {"best-effort writer and reader, shm, listener", "shm", false, false, false, true},
+};
+
+const Config& config_named(const std::string& n) {
+  for (const Config& c : kConfigs)
+    if (n == c.name) return c;
+  throw std::invalid_argument("unknown configuration '" + n + "'");
 }
 
-// Waits (bounded) until the writer and the reader have matched their peer.
-bool matched(StateWriter& w, StateReader& r, double timeout_s) {
-  const auto until = Clock::now() + std::chrono::duration<double>(timeout_s);
-  while (Clock::now() < until) {
-    if (w.matched() > 0 && r.matched() > 0) return true;
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+// A writer and a reader with the configuration's QoS, on a participant of heliflex's built-in
+// profile (Node). The writer's QoS is heliflex's lockstep data QoS (node.cpp, QosClass::kData)
+// with data-sharing as configured.
+class Endpoints {
+ public:
+  using Sample = heliflex::AirframeState;
+  Endpoints(const Config& c, int domain, const char* out_topic, const char* in_topic,
+            const char* name)
+      : node_(options(c, domain), name), type_(new heliflex::AirframeStatePubSubType()) {
+    fdds::DomainParticipant* p = node_.participant();
+    type_.register_type(p);
+    pub_ = p->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
+    sub_ = p->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
+    fdds::Topic* out = p->create_topic(out_topic, type_.get_type_name(), fdds::TOPIC_QOS_DEFAULT);
+    fdds::Topic* in = p->create_topic(in_topic, type_.get_type_name(), fdds::TOPIC_QOS_DEFAULT);
+    if (!pub_ || !sub_ || !out || !in) throw std::runtime_error("cannot create the topics");
+    fdds::DataWriterQos wq = pub_->get_default_datawriter_qos();
+    wq.reliability().kind =
+        c.best_effort_writer ? fdds::BEST_EFFORT_RELIABILITY_QOS : fdds::RELIABLE_RELIABILITY_QOS;
+    wq.durability().kind = fdds::VOLATILE_DURABILITY_QOS;
+    wq.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
+    wq.history().depth = 1024;
+    wq.resource_limits().max_instances = 1;
+    wq.resource_limits().max_samples_per_instance = 1024;
+    wq.resource_limits().max_samples = 1024;
+    wq.reliable_writer_qos().times.heartbeatPeriod = eprosima::fastrtps::Duration_t(0, 20'000'000);
+    wq.reliable_writer_qos().times.nackResponseDelay = eprosima::fastrtps::Duration_t(0, 0);
+    wq.reliable_writer_qos().times.nackSupressionDuration =
+        eprosima::fastrtps::Duration_t(0, 10'000'000);
+    wq.reliable_writer_qos().disable_heartbeat_piggyback = true;
+    wq.publish_mode().kind = fdds::SYNCHRONOUS_PUBLISH_MODE;
+    if (c.data_sharing)
+      wq.data_sharing().on("");  // fails loudly (no writer) where it cannot be used
+    else
+      wq.data_sharing().off();
+    writer_ = pub_->create_datawriter(out, wq);
+    fdds::DataReaderQos rq = sub_->get_default_datareader_qos();
+    rq.reliability().kind =
+        c.reliable_reader ? fdds::RELIABLE_RELIABILITY_QOS : fdds::BEST_EFFORT_RELIABILITY_QOS;
+    rq.durability().kind = fdds::VOLATILE_DURABILITY_QOS;
+    rq.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
+    rq.history().depth = 1024;
+    rq.resource_limits().max_instances = 1;
+    rq.resource_limits().max_samples_per_instance = 1024;
+    rq.resource_limits().max_samples = 1024;
+    rq.reliable_reader_qos().times.heartbeatResponseDelay = eprosima::fastrtps::Duration_t(0, 0);
+    if (c.data_sharing)
+      rq.data_sharing().on("");
+    else
+      rq.data_sharing().off();
+    reader_ = sub_->create_datareader(in, rq);
+    if (!writer_ || !reader_)
+      throw std::runtime_error(std::string("Fast DDS refused the endpoints of '") + c.name + "'");
+    reader_->get_statuscondition().set_enabled_statuses(fdds::StatusMask::data_available());
   }
-  return false;
-}
+  ~Endpoints() {
+    reader_->set_listener(nullptr);
+    // Node's destructor deletes every entity and the participant.
+  }
+  Endpoints(const Endpoints&) = delete;
+  Endpoints& operator=(const Endpoints&) = delete;
+
+  bool matched(double timeout_s) const {
+    const auto until = Clock::now() + std::chrono::duration<double>(timeout_s);
+    while (Clock::now() < until) {
+      fdds::PublicationMatchedStatus w;
+      fdds::SubscriptionMatchedStatus r;
+      writer_->get_publication_matched_status(w);
+      reader_->get_subscription_matched_status(r);
+      if (w.current_count > 0 && r.current_count > 0) return true;
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+    return false;
+  }
+  bool take(Sample& s) {
+    fdds::SampleInfo info;
+    while (reader_->take_next_sample(&s, &info) == ReturnCode_t::RETCODE_OK)
+      if (info.valid_data) return true;
+    return false;
+  }
+  void write(Sample& s) { writer_->write(&s); }
+  void listen(fdds::DataReaderListener* l) {
+    reader_->set_listener(l, l ? fdds::StatusMask::data_available() : fdds::StatusMask::none());
+  }
+  fdds::Condition& condition() { return reader_->get_statuscondition(); }
+
+ private:
+  static DdsOptions options(const Config& c, int domain) {
+    DdsOptions o;
+    o.domain_id = domain;
+    o.transport = c.transport;
+    return o;
+  }
+  Node node_;
+  fdds::TypeSupport type_;
+  fdds::Publisher* pub_ = nullptr;
+  fdds::Subscriber* sub_ = nullptr;
+  fdds::DataWriter* writer_ = nullptr;
+  fdds::DataReader* reader_ = nullptr;
+};
 
 struct Echo final : fdds::DataReaderListener {
-  StateReader* in = nullptr;
-  StateWriter* out = nullptr;
-  heliflex::AirframeState s;
+  Endpoints* e = nullptr;
+  Endpoints::Sample s;
   std::atomic<bool> done{false};
   void on_data_available(fdds::DataReader*) override {
-    while (in->take(s)) {
-      out->write(s);
+    while (e->take(s)) {
+      e->write(s);
       if (s.step() == -1) done = true;
     }
   }
 };
 
-int pong(const std::string& mode, int domain) {
-  Node node(options(domain), "bench-pong");
-  StateReader in(node, kPing, QosClass::kData);
-  StateWriter out(node, kPong, QosClass::kData);
-  if (!matched(out, in, 20)) return 1;
-  heliflex::AirframeState s;
+int pong(const Config& c, int domain) {
+  Endpoints e(c, domain, kPong, kPing, "bench-pong");
+  if (!e.matched(20)) return 1;
   const auto deadline = Clock::now() + std::chrono::seconds(120);
-  if (mode == "listener") {
+  if (!c.waitset_echo) {
     Echo echo;
-    echo.in = &in;
-    echo.out = &out;
-    in.set_listener(&echo);
+    echo.e = &e;
+    e.listen(&echo);
     while (!echo.done && Clock::now() < deadline)  // step -1 ends the run
       std::this_thread::sleep_for(std::chrono::milliseconds(10));
-    in.set_listener(nullptr);
-    return 0;
+    e.listen(nullptr);
+    return echo.done ? 0 : 1;
   }
   fdds::WaitSet ws;
-  ws.attach_condition(in.condition());
+  ws.attach_condition(e.condition());
+  Endpoints::Sample s;
   while (Clock::now() < deadline) {
     fdds::ConditionSeq active;
     ws.wait(active, eprosima::fastrtps::Duration_t(0, 50'000'000));
-    while (in.take(s)) {
-      out.write(s);
+    while (e.take(s)) {
+      e.write(s);
       if (s.step() == -1) return 0;
     }
   }
   return 1;
 }
 
-struct Result {
-  double median_us = 0, p99_us = 0;
+// The pinging side: its listener writes ping k + 1 when pong k comes back and times the gaps.
+struct Chain final : fdds::DataReaderListener {
+  Endpoints* e = nullptr;
+  int n = 0;  // round trips to time, after kWarmUp
+  static constexpr int kWarmUp = 500;
+  Endpoints::Sample in, out;
+  std::mutex mu;
+  std::condition_variable cv;
+  int next = 0;  // the ping awaited back
+  Clock::time_point last;
+  std::vector<double> rtt_us;
+  void on_data_available(fdds::DataReader*) override {
+    std::lock_guard<std::mutex> lk(mu);
+    while (e->take(in)) {
+      if (in.step() != next) continue;  // a duplicate after a re-send
+      const auto now = Clock::now();
+      if (next > kWarmUp)
+        rtt_us.push_back(std::chrono::duration<double, std::micro>(now - last).count());
+      last = now;
+      ++next;
+      if (next <= kWarmUp + n) {
+        out.step(next);
+        e->write(out);
+      }
+      cv.notify_one();
+    }
+  }
 };
 
-Result ping(const std::string& mode, int domain, int n) {
+struct Result {
+  double median_us = 0, p99_us = 0;
+  int resent = 0;
+  bool ok = false;
+};
+
+Result ping(const Config& c, int domain, int n) {
   const std::string bin = HELIFLEX_BIN_DIR;
   heliflex::test::Process echo(bin + "/dds_pingpong_bench",
-                               {"--pong", mode, "--domain", std::to_string(domain)},
-                               "/tmp/heliflex-pingpong-" + mode + ".log");
-  Node node(options(domain), "bench-ping");
-  StateWriter out(node, kPing, QosClass::kData);
-  StateReader in(node, kPong, QosClass::kData);
+                               {"--pong", c.name, "--domain", std::to_string(domain)},
+                               "/tmp/heliflex-pingpong-" + std::to_string(domain) + ".log");
+  Endpoints e(c, domain, kPing, kPong, "bench-ping");
   Result r;
-  if (!matched(out, in, 20)) {
-    std::fprintf(stderr, "%s: not matched\n", mode.c_str());
+  if (!e.matched(20)) {
+    std::fprintf(stderr, "%s: not matched\n", c.name);
     return r;
   }
   std::this_thread::sleep_for(std::chrono::milliseconds(300));  // let discovery settle
-  fdds::WaitSet ws;
-  ws.attach_condition(in.condition());
-  heliflex::AirframeState s, back;
-  s.run_id("bench");
+  Chain chain;
+  chain.e = &e;
+  chain.n = n;
+  chain.out.run_id("bench");
+  chain.rtt_us.reserve(static_cast<std::size_t>(n));
+  e.listen(&chain);
+  {
+    std::unique_lock<std::mutex> lk(chain.mu);
+    chain.last = Clock::now();
+    chain.out.step(0);
+    e.write(chain.out);
+    const auto deadline = Clock::now() + std::chrono::seconds(60);
+    while (chain.next <= Chain::kWarmUp + n && Clock::now() < deadline) {
+      const int before = chain.next;
+      if (!chain.cv.wait_for(lk, std::chrono::milliseconds(100),
+                             [&] { return chain.next != before; })) {
+        chain.out.step(chain.next);  // lost on the way: ask again
+        e.write(chain.out);
+        ++r.resent;
+      }
+    }
+  }
+  e.listen(nullptr);
+  Endpoints::Sample end;
+  end.run_id("bench");
+  end.step(-1);
+  e.write(end);
+  echo.wait_for(10);
+  if (chain.rtt_us.size() < static_cast<std::size_t>(n)) {
+    std::fprintf(stderr, "%s: only %zu of %d round trips in 60 s\n", c.name, chain.rtt_us.size(),
+                 n);
+    return r;
+  }
+  const auto st = heliflex::latency_stats(chain.rtt_us);
+  r.median_us = st.median_us;
+  r.p99_us = st.p99_us;
+  r.ok = true;
+  return r;
+}
+
+// The machine's floor: a one-byte ping-pong through two pipes between two processes.
+Result pipe_floor(int n) {
+  int a[2], b[2];
+  Result r;
+  if (pipe(a) != 0 || pipe(b) != 0) return r;
+  const pid_t child = fork();
+  if (child == 0) {
+    close(a[1]);
+    close(b[0]);
+    char ch;
+    while (read(a[0], &ch, 1) == 1)
+      if (write(b[1], &ch, 1) != 1) break;
+    _exit(0);
+  }
+  close(a[0]);
+  close(b[1]);
   std::vector<double> rtt;
   rtt.reserve(static_cast<std::size_t>(n));
-  for (int k = 0; k < n + 200; ++k) {  // the first 200 warm up
-    s.step(k);
-    const auto t0 = Clock::now();
-    out.write(s);
-    bool got = false;
-    const auto until = t0 + std::chrono::seconds(2);
-    while (!got && Clock::now() < until) {
-      fdds::ConditionSeq active;
-      ws.wait(active, eprosima::fastrtps::Duration_t(0, 50'000'000));
-      while (in.take(back))
-        if (back.step() == k) got = true;
-    }
-    if (!got) {
-      std::fprintf(stderr, "%s: round trip %d lost\n", mode.c_str(), k);
-      break;
-    }
-    if (k >= 200)
-      rtt.push_back(std::chrono::duration<double, std::micro>(Clock::now() - t0).count());
+  for (int i = 0; i < n + 2000; ++i) {
+    char ch = 'x';
+    const auto s = Clock::now();
+    if (write(a[1], &ch, 1) != 1 || read(b[0], &ch, 1) != 1) break;
+    if (i >= 2000)
+      rtt.push_back(std::chrono::duration<double, std::micro>(Clock::now() - s).count());
   }
-  s.step(-1);
-  out.write(s);
-  echo.wait_for(10);
-  if (rtt.empty()) return r;
-  std::sort(rtt.begin(), rtt.end());
-  r.median_us = rtt[rtt.size() / 2];
-  r.p99_us = rtt[rtt.size() * 99 / 100];
+  close(a[1]);
+  close(b[0]);
+  waitpid(child, nullptr, 0);
+  if (rtt.size() < static_cast<std::size_t>(n)) return r;
+  const auto st = heliflex::latency_stats(rtt);
+  r.median_us = st.median_us;
+  r.p99_us = st.p99_us;
+  r.ok = true;
   return r;
+}
+
+double median(std::vector<double> v) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  return v[v.size() / 2];
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
   spdlog::set_level(spdlog::level::warn);  // stdout is the table
-  int n = 5000, domain = 152;
-  std::string pong_mode;
+  int n = 5000, repeats = 3, domain = 152;
+  std::string pong_config;
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string a = argv[i];
-    if (a == "--round-trips") n = std::atoi(argv[i + 1]);
-    if (a == "--domain") domain = std::atoi(argv[i + 1]);
-    if (a == "--pong") pong_mode = argv[i + 1];
+    if (a == "--round-trips")
+      n = std::atoi(argv[i + 1]);
+    else if (a == "--repeats")
+      repeats = std::atoi(argv[i + 1]);
+    else if (a == "--domain")
+      domain = std::atoi(argv[i + 1]);
+    else if (a == "--pong")
+      pong_config = argv[i + 1];
+    else {
+      std::fprintf(stderr, "dds_pingpong_bench: unknown argument '%s' (see the file's header)\n",
+                   a.c_str());
+      return 2;
+    }
   }
-  if (!pong_mode.empty()) return pong(pong_mode, domain);
-  std::printf("Fast DDS round trip, two processes, shared memory, lockstep-data QoS, %d trips\n",
-              n);
-  std::printf("| echo wakes by | round trip median (us) | p99 (us) |\n|---|---|---|\n");
+  if (!pong_config.empty()) {
+    if (domain < 0 || domain > 232) return 2;
+    return pong(config_named(pong_config), domain);
+  }
+  if (n < 100 || n > 1'000'000 || repeats < 1 || repeats > 20 || domain < 0 || domain > 225) {
+    std::fprintf(stderr,
+                 "dds_pingpong_bench: --round-trips in [100, 1000000], --repeats in [1, 20], "
+                 "--domain in [0, 225] (it uses D to D + 7)\n");
+    return 2;
+  }
+
+  // Interleaved: every repeat runs the pipe and each configuration once, on a domain of its own
+  // (no leftovers of the last pair).
+  std::map<std::string, std::vector<double>> med, p99;
+  std::map<std::string, int> resent, failed;
   int d = domain;
-  for (const char* mode : {"waitset", "listener"}) {
-    const Result r = ping(mode, d++, n);  // a domain each: no leftovers of the last pair
-    std::printf("| %s | %.1f | %.1f |\n", mode, r.median_us, r.p99_us);
+  for (int rep = 0; rep < repeats; ++rep) {
+    const Result p = pipe_floor(n);
+    med["pipe"].push_back(p.median_us);
+    p99["pipe"].push_back(p.p99_us);
+    for (const Config& c : kConfigs) {
+      Result r;
+      try {
+        r = ping(c, d, n);
+      } catch (const std::exception& ex) {
+        std::fprintf(stderr, "%s: %s\n", c.name, ex.what());
+      }
+      heliflex::test::remove_stale_shm(d);
+      d = domain + (d - domain + 1) % 8;  // domains D to D + 7
+      if (!r.ok) {
+        ++failed[c.name];
+        continue;
+      }
+      med[c.name].push_back(r.median_us);
+      p99[c.name].push_back(r.p99_us);
+      resent[c.name] += r.resent;
+    }
   }
-  for (int k = domain; k < d; ++k) heliflex::test::remove_stale_shm(k);
-  return 0;
+  const double pipe = median(med["pipe"]);
+  std::printf(
+      "Round trip between two processes, %d trips each, %d interleaved repeats (median of the "
+      "repeats' medians; range)\n",
+      n, repeats);
+  std::printf(
+      "| configuration | median (us) | range (us) | p99 (us) | over the pipe | lost, re-sent |\n");
+  std::printf("|---|---|---|---|---|---|\n");
+  auto row = [&](const std::string& name) {
+    const auto& m = med[name];
+    if (m.empty()) {
+      std::printf("| %s | failed in %d of %d repeats | | | | |\n", name.c_str(), failed[name],
+                  repeats);
+      return;
+    }
+    const auto [lo, hi] = std::minmax_element(m.begin(), m.end());
+    std::printf("| %s | %.1f | %.1f-%.1f | %.1f | %.2f | %d |\n", name.c_str(), median(m), *lo, *hi,
+                median(p99[name]), median(m) / pipe, resent[name]);
+  };
+  row("pipe");
+  for (const Config& c : kConfigs) row(c.name);
+  return failed.empty() ? 0 : 1;
 }

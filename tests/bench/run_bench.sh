@@ -11,7 +11,7 @@
 #       the main job's fidelity, trimmed, flown S s (default 60) in run.pacing real_time under
 #       each condition of LIST (default "quiet hog1 hog2 quiet-rt hog1-rt hog2-rt": hogN = N
 #       busy loops beside, `yes > /dev/null` at normal priority; -rt = the services with
-#       --realtime); late steps, lateness p50/p99/max, CTR
+#       --realtime); SCAS engaged; late steps, lateness p50/p99/max, CTR
 # Common options: --bin DIR (binaries, default build/bin), --domain D (default 152).
 set -euo pipefail
 root="$(cd "$(dirname "$0")/../.." && pwd)"
@@ -93,11 +93,16 @@ if [ "$what" = main ]; then
   exit 0
 fi
 
-# realtime: the main job's fidelity, trimmed, no derivatives, flown in real time.
+# realtime: the main job's fidelity, trimmed, no derivatives, flown in real time with the
+# rate-damping SCAS engaged, as a pilot flies it (deploy/scenarios/bo105-live.yaml): the bare
+# airframe at this fidelity departs within 15-25 s of the doublet or of hands-off trimmed flight
+# (heliflex-sim: roll past 60 deg, then the loads diverge), so a 60 s flight needs the damper.
 sc="$work/realtime.yaml"
 sed -e "s/^derivatives: true/derivatives: false/" \
   -e "s/^run: .*/run: {dt_s: 0.002, duration_s: $duration, pacing: real_time}/" \
+  -e "s/^controls:\$/controls:\\n  scas: true/" \
   "$root/deploy/scenarios/default.yaml" >"$sc"
+grep -q "^  scas: true" "$sc" || { echo "run_bench.sh: could not engage the SCAS in $sc" >&2; exit 2; }
 echo "real time, main job fidelity, $duration s (dt 2 ms); binaries $bin; $(date -u +%Y-%m-%dT%H:%MZ), $(nproc) CPUs"
 printf '| condition | steps | late steps | late %% | lateness p50 (ms) | p99 (ms) | max (ms) | CTR |\n|---|---|---|---|---|---|---|---|\n'
 for c in $conditions; do
