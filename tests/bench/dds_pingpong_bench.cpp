@@ -17,7 +17,10 @@
 //   dds_pingpong_bench [--round-trips N] [--repeats R] [--domain D]    prints the table (domains
 //       D to D + 7); exits 1 if a configuration failed
 //   dds_pingpong_bench --pong CONFIG --domain D          the echo process (started by the bench)
+#include <netinet/in.h>
 #include <spdlog/spdlog.h>
+#include <sys/resource.h>
+#include <sys/socket.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -337,6 +340,49 @@ Result pipe_floor(int n) {
   return r;
 }
 
+// What a writer pays per sample for each reader it reaches over loopback UDP (a monitor, an
+// outside subscriber): the sender's CPU time per sendto of a `bytes` datagram to another
+// process that reads them, over `n` datagrams (getrusage: user + system, µs).
+double udp_send_cpu_us(int n, int bytes) {
+  const int rx = socket(AF_INET, SOCK_DGRAM, 0);
+  const int tx = socket(AF_INET, SOCK_DGRAM, 0);
+  if (rx < 0 || tx < 0) return 0;
+  const int big = 4 << 20;
+  setsockopt(rx, SOL_SOCKET, SO_RCVBUF, &big, sizeof big);
+  sockaddr_in a{};
+  a.sin_family = AF_INET;
+  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  a.sin_port = 0;
+  socklen_t len = sizeof a;
+  if (bind(rx, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0 ||
+      getsockname(rx, reinterpret_cast<sockaddr*>(&a), &len) != 0)
+    return 0;
+  const pid_t child = fork();
+  if (child == 0) {
+    std::vector<char> buf(65536);
+    timeval tv{1, 0};  // ends a second after the last datagram
+    setsockopt(rx, SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof tv);
+    while (recv(rx, buf.data(), buf.size(), 0) > 0) {
+    }
+    _exit(0);
+  }
+  close(rx);
+  std::vector<char> msg(static_cast<std::size_t>(bytes), 'x');
+  rusage r0{}, r1{};
+  getrusage(RUSAGE_SELF, &r0);
+  for (int i = 0; i < n; ++i) {
+    sendto(tx, msg.data(), msg.size(), 0, reinterpret_cast<sockaddr*>(&a), sizeof a);
+    if (i % 64 == 63) std::this_thread::sleep_for(std::chrono::microseconds(200));  // let it read
+  }
+  getrusage(RUSAGE_SELF, &r1);
+  close(tx);
+  waitpid(child, nullptr, 0);
+  auto us = [](const timeval& t) {
+    return 1e6 * static_cast<double>(t.tv_sec) + static_cast<double>(t.tv_usec);
+  };
+  return (us(r1.ru_utime) - us(r0.ru_utime) + us(r1.ru_stime) - us(r0.ru_stime)) / n;
+}
+
 double median(std::vector<double> v) {
   if (v.empty()) return 0;
   std::sort(v.begin(), v.end());
@@ -424,5 +470,10 @@ int main(int argc, char** argv) {
   };
   row("pipe");
   for (const Config& c : kConfigs) row(c.name);
+  std::printf(
+      "\nsender CPU per loopback UDP datagram to another process (per sample per UDP reader):");
+  for (const int bytes : {200, 1000, 4000})
+    std::printf(" %d B %.1f us;", bytes, udp_send_cpu_us(20000, bytes));
+  std::printf("\n");
   return failed.empty() ? 0 : 1;
 }

@@ -12,6 +12,8 @@
 #   fastdds-never  heliflex-qos-reader (Fast DDS over UDP, reliable, KEEP_ALL, never takes)
 #   cyclone-never  heliflex-cyclone-reader (reliable, KEEP_ALL, never takes)
 #   view       heliflex-view (best effort, 30 frames a second) with a client on its /events
+#   busy       no observer: one busy loop (`yes > /dev/null`, normal priority) beside the run,
+#              what any process that takes a core's worth of CPU costs it on this machine
 #
 #   tests/bench/observer_bench.sh [--runs N] [--duration D] [--bin DIR] [--domain D]
 #                                 [--scenario FILE]
@@ -35,8 +37,8 @@ while [ $# -gt 0 ]; do
     *) echo "observer_bench.sh: unknown argument '$1' (see the header of $0)" >&2; exit 2 ;;
   esac
 done
-conditions="${HELIFLEX_OBSERVER_CONDITIONS:-none reliable reliable-hdf5 besteffort stopped killed fastdds-never cyclone cyclone-never view}"
-[ -x "$bin/heliflex-cyclone-reader" ] || conditions="none reliable besteffort stopped killed fastdds-never view"
+conditions="${HELIFLEX_OBSERVER_CONDITIONS:-none reliable reliable-hdf5 besteffort stopped killed fastdds-never cyclone cyclone-never view busy}"
+[ -x "$bin/heliflex-cyclone-reader" ] || conditions="none reliable besteffort stopped killed fastdds-never view busy"
 work="$(mktemp -d /tmp/heliflex-observer-bench.XXXXXX)"
 pids=()
 cleanup() {
@@ -56,12 +58,12 @@ controls:
     - {control: aux0, shape: step, start_s: 0.0, amplitude: 10.0}
 YAML
 cat > "$work/cyclone.xml" <<XML
-if [ -n "$scenario" ]; then
-  cp "$scenario" "$work/s.yaml"
-  duration=600  # only the observers' own time limits (they are stopped at the run's end)
-fi
 <CycloneDDS><Domain id="any"><General><Interfaces><NetworkInterface address="127.0.0.1"/></Interfaces></General><Discovery><Peers><Peer address="127.0.0.1"/></Peers><ParticipantIndex>auto</ParticipantIndex><MaxAutoParticipantIndex>30</MaxAutoParticipantIndex><SPDPInterval>1s</SPDPInterval></Discovery></Domain></CycloneDDS>
 XML
+if [ -n "$scenario" ]; then
+  cp "$scenario" "$work/s.yaml"
+  duration=300  # only the observers' own time limits (they are stopped at the run's end)
+fi
 
 one_run() {  # one_run CONDITION OUT -> prints the CTR
   local c="$1" out="$2" d="$domain" obs="" 
@@ -78,10 +80,16 @@ one_run() {  # one_run CONDITION OUT -> prints the CTR
     cyclone-never) CYCLONEDDS_URI="file://$work/cyclone.xml" "$bin/heliflex-cyclone-reader" "$d" reliable volatile 0 never $((duration + 10)) >"$out/cyclone.log" 2>&1 & obs=$! ;;
     view) "$bin/heliflex-view" --domain "$d" --http "127.0.0.1:$((18000 + d))" >"$out/view.log" 2>&1 & obs=$!
           (sleep 0.5; curl -s -N --max-time $((duration + 20)) "http://127.0.0.1:$((18000 + d))/events" >/dev/null) & pids+=($!) ;;
+    busy) yes >/dev/null & obs=$! ;;
     fastdds-never) "$bin/heliflex-qos-reader" --domain "$d" --reliability reliable --history 0 --take false --listen-s $((duration + 10)) >"$out/qos.log" 2>&1 & obs=$! ;;
   esac
   if [ -n "$obs" ]; then pids+=("$obs"); fi
   sleep 1
+  if [ -n "$obs" ] && ! kill -0 "$obs" 2>/dev/null; then
+    echo "observer_bench.sh: $c: the observer exited at its start (logs in $out)" >&2
+    tail -n 3 "$out"/*.log >&2 || true
+    exit 1
+  fi
   local req=()
   case "$c" in reliable|reliable-hdf5|besteffort|stopped|killed) req=(--require-monitor) ;; esac
   "$bin/heliflex-supervisor" --domain "$d" --scenario "$work/s.yaml" --out "$out" "${req[@]}" >"$out/supervisor.log" 2>&1 &
@@ -101,7 +109,12 @@ one_run() {  # one_run CONDITION OUT -> prints the CTR
   done
   pids=()
   # A failed run has no CTR to compare: say so instead of a number.
-  python3 -c "import json,sys; j=json.load(open(sys.argv[1])); print(j['timing']['ctr'] if j['status'] == 'ok' else 'nan')" "$out/report.json"
+  python3 -c "
+import json, sys
+j = json.load(open(sys.argv[1]))
+if j['status'] != 'ok':
+    print('observer_bench.sh: %s: the run failed: %s' % (sys.argv[2], j.get('error')), file=sys.stderr)
+print(j['timing']['ctr'] if j['status'] == 'ok' else 'nan')" "$out/report.json" "$c"
 }
 
 declare -A ctr
@@ -117,5 +130,5 @@ printf "observer cost, %s, %d interleaved runs (%s, %s)\n" "$what" "$runs" "$(da
 printf "%-14s %-28s %-8s %s\n" condition "CTR per run" median "vs none"
 for c in $conditions; do
   med=$(echo ${ctr[$c]} | tr ' ' '\n' | sort -g | awk '{a[NR]=$1} END {print a[int((NR+1)/2)]}')
-  printf "%-14s %-28s %-8.4f %+.1f %%\n" "$c" "$(for v in ${ctr[$c]}; do printf '%.4f ' "$v"; done)" "$med" "$(python3 -c "print(100*($med/$base-1))")"
+  printf "%-14s %-28s %-8.4f %+.1f %%\n" "$c" "$(for v in ${ctr[$c]}; do printf '%.4f ' "$v"; done)" "$med" "$(python3 -c "print(100*(float('$med')/float('$base')-1))")"
 done
