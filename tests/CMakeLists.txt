@@ -161,6 +161,14 @@ target_compile_options(dds_pingpong_bench PRIVATE ${HELIFLEX_WARNINGS})
 add_test(NAME bench.dds_pingpong_every_configuration
          COMMAND dds_pingpong_bench --round-trips 200 --repeats 1 --domain 224)
 set_tests_properties(bench.dds_pingpong_every_configuration PROPERTIES LABELS integration TIMEOUT 120)
+# observer_bench.sh briefly, with --scenario and a Cyclone DDS reader (domains 231-232): each
+# condition's run must end ok with a CTR, and fly the scenario given.
+add_test(NAME bench.observer_bench_runs
+         COMMAND ${CMAKE_COMMAND} -E env "HELIFLEX_OBSERVER_CONDITIONS=none cyclone"
+                 ${CMAKE_SOURCE_DIR}/tests/bench/observer_bench.sh --runs 1 --domain 231
+                 --bin ${CMAKE_BINARY_DIR}/bin --scenario ${CMAKE_SOURCE_DIR}/deploy/scenarios/two-mass.yaml)
+set_tests_properties(bench.observer_bench_runs PROPERTIES LABELS integration TIMEOUT 120
+                     FAIL_REGULAR_EXPRESSION "nan|failed|exited at its start|scenario .s.yaml.")
 
 add_executable(pilot_latency_bench bench/pilot_latency_bench.cpp)
 target_link_libraries(pilot_latency_bench PRIVATE heliflex_shell)

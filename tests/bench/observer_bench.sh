@@ -38,7 +38,9 @@ while [ $# -gt 0 ]; do
   esac
 done
 conditions="${HELIFLEX_OBSERVER_CONDITIONS:-none reliable reliable-hdf5 besteffort stopped killed fastdds-never cyclone cyclone-never view busy}"
-[ -x "$bin/heliflex-cyclone-reader" ] || conditions="none reliable besteffort stopped killed fastdds-never view busy"
+if [ ! -x "$bin/heliflex-cyclone-reader" ]; then  # built only with Cyclone DDS installed
+  conditions="$(for c in $conditions; do case "$c" in cyclone*) ;; *) printf '%s ' "$c" ;; esac; done)"
+fi
 work="$(mktemp -d /tmp/heliflex-observer-bench.XXXXXX)"
 pids=()
 cleanup() {
@@ -60,8 +62,10 @@ YAML
 cat > "$work/cyclone.xml" <<XML
 <CycloneDDS><Domain id="any"><General><Interfaces><NetworkInterface address="127.0.0.1"/></Interfaces></General><Discovery><Peers><Peer address="127.0.0.1"/></Peers><ParticipantIndex>auto</ParticipantIndex><MaxAutoParticipantIndex>30</MaxAutoParticipantIndex><SPDPInterval>1s</SPDPInterval></Discovery></Domain></CycloneDDS>
 XML
+sc="$work/s.yaml"
 if [ -n "$scenario" ]; then
-  cp "$scenario" "$work/s.yaml"
+  sc="$work/$(basename "$scenario")"  # report.json names the scenario by this file name
+  cp "$scenario" "$sc"
   duration=300  # only the observers' own time limits (they are stopped at the run's end)
 fi
 
@@ -92,7 +96,7 @@ one_run() {  # one_run CONDITION OUT -> prints the CTR
   fi
   local req=()
   case "$c" in reliable|reliable-hdf5|besteffort|stopped|killed) req=(--require-monitor) ;; esac
-  "$bin/heliflex-supervisor" --domain "$d" --scenario "$work/s.yaml" --out "$out" "${req[@]}" >"$out/supervisor.log" 2>&1 &
+  "$bin/heliflex-supervisor" --domain "$d" --scenario "$sc" --out "$out" "${req[@]}" >"$out/supervisor.log" 2>&1 &
   local sup=$!
   if [ "$c" = stopped ] || [ "$c" = killed ]; then
     # Once the run is under way (the monitor has recorded 200 steps; at most 20 s).
@@ -126,7 +130,9 @@ for r in $(seq 1 "$runs"); do
 done
 base=$(echo ${ctr[none]} | tr ' ' '\n' | sort -g | awk '{a[NR]=$1} END {print a[int((NR+1)/2)]}')
 if [ -n "$scenario" ]; then what="$(basename "$scenario")"; else what="two-mass $duration s as fast as possible"; fi
-printf "observer cost, %s, %d interleaved runs (%s, %s)\n" "$what" "$runs" "$(date -u +%F)" "$(hostname)"
+first="${conditions%% *}"
+flown="$(python3 -c "import json, sys; print(json.load(open(sys.argv[1])).get('scenario'))" "$work/$first-1/report.json")"
+printf "observer cost, %s (scenario '%s'), %d interleaved runs (%s, %s)\n" "$what" "$flown" "$runs" "$(date -u +%F)" "$(hostname)"
 printf "%-14s %-28s %-8s %s\n" condition "CTR per run" median "vs none"
 for c in $conditions; do
   med=$(echo ${ctr[$c]} | tr ' ' '\n' | sort -g | awk '{a[NR]=$1} END {print a[int((NR+1)/2)]}')
