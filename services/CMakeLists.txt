@@ -3,7 +3,7 @@ add_subdirectory(airframe)
 
 # heliflex_models: the model of each role for a scenario (models.hpp) and the in-process
 # harness; links every model library.
-add_library(heliflex_models models/models.cpp models/harness.cpp models/trim.cpp models/trim_report.cpp models/pilot_controls.cpp models/config_check.cpp models/two_mass.cpp models/run_checkpoint.cpp)
+add_library(heliflex_models models/models.cpp models/harness.cpp models/trim.cpp models/trim_report.cpp models/flight_modes.cpp models/pilot_controls.cpp models/config_check.cpp models/two_mass.cpp models/run_checkpoint.cpp)
 target_link_libraries(heliflex_models PUBLIC heliflex_core heliflex_rotor_model heliflex_airframe_model)
 target_include_directories(heliflex_models PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/models> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)

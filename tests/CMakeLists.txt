@@ -39,7 +39,7 @@ heliflex_gtest(validation_tests LABEL validation TIMEOUT 120 LINK heliflex_model
   validation/loads_test.cpp validation/elastic_rotor_test.cpp validation/rotor_aero_test.cpp
   validation/trim_test.cpp validation/leishman_beddoes_test.cpp
   validation/peters_he_test.cpp validation/atmosphere_test.cpp validation/section_test.cpp
-  validation/wake_curvature_test.cpp)
+  validation/wake_curvature_test.cpp validation/flight_modes_test.cpp)
 
 # Tests that start real processes (tests/support/process.hpp): the binaries they run are built
 # first; their temporary folders are under HELIFLEX_TEST_TMP.

@@ -291,6 +291,9 @@ Derivatives stability_derivatives(const Scenario& s, const TrimSolution& trim, T
   Derivatives d;
   d.evaluations = central_differences(
       s, trim, ev, [](const HeldEvaluation& e) { return e.airframe.acceleration; }, d.A, d.B);
+  const TrimPointSpec p0 = trim_point(s, {trim.controls[0], trim.controls[1], trim.controls[2],
+                                          trim.controls[3], trim.pitch, trim.roll});
+  d.about = {p0.velocity, p0.pitch, p0.roll, airframe_params(s).gravity};
   return d;
 }
 

@@ -46,6 +46,21 @@ nlohmann::json trim_json(const TrimSolution& t, double wall_s) {
             {"zeta1s", t.multiblade[5] * d}}}};
 }
 
+nlohmann::json modes_json(const FlightModes& m) {
+  nlohmann::json out = nlohmann::json::array();
+  for (int i = 0; i < m.count; ++i) {
+    const FlightMode& f = m.modes[static_cast<std::size_t>(i)];
+    nlohmann::json j = {{"real", f.eigenvalue.real()},
+                        {"imag", f.eigenvalue.imag()},
+                        {"damping_ratio", f.damping_ratio}};
+    if (f.oscillatory) j["period_s"] = f.period_s;
+    if (f.time_to_half_s > 0) j["time_to_half_s"] = f.time_to_half_s;
+    if (f.time_to_double_s > 0) j["time_to_double_s"] = f.time_to_double_s;
+    out.push_back(j);
+  }
+  return out;
+}
+
 nlohmann::json derivatives_json(const Derivatives& dv, double wall_s) {
   const auto& A = dv.A;
   const auto& B = dv.B;
@@ -68,6 +83,7 @@ nlohmann::json derivatives_json(const Derivatives& dv, double wall_s) {
   named["B_controls"] = {"theta0", "theta1s", "theta1c", "theta0tr"};
   named["evaluations"] = dv.evaluations;
   named["wall_s"] = wall_s;
+  named["modes"] = modes_json(rigid_body_modes(rigid_body_matrix(A, dv.about)));
   return named;
 }
 

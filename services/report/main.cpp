@@ -62,6 +62,27 @@ void print_derivatives(const nlohmann::json& d) {
                "travel (not in our aircraft data): compare signs only\n";
 }
 
+// The rigid-body modes about the trim (report.json derivatives.modes).
+void print_modes(const nlohmann::json& modes) {
+  std::cout << "  rigid-body modes about the trim (8 states, the derivatives with the kinematic "
+               "and gravity terms):\n";
+  for (const auto& m : modes) {
+    const double re = m.value("real", 0.0), im = m.value("imag", 0.0);
+    std::cout << "    " << std::fixed << std::setprecision(4) << re;
+    if (im > 0)
+      std::cout << " +/- " << im << "i, period " << std::setprecision(2) << m.value("period_s", 0.0)
+                << " s, damping ratio " << std::setprecision(3) << m.value("damping_ratio", 0.0);
+    std::cout << std::setprecision(2);
+    if (m.contains("time_to_double_s"))
+      std::cout << ", UNSTABLE: doubles in " << m.value("time_to_double_s", 0.0) << " s";
+    if (m.contains("time_to_half_s"))
+      std::cout << ", halves in " << m.value("time_to_half_s", 0.0) << " s";
+    std::cout << "\n";
+  }
+  std::cout.unsetf(std::ios::floatfield);
+  std::cout << std::setprecision(6);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -112,6 +133,9 @@ int main(int argc, char** argv) {
   if (j.contains("trim") && j["trim"].is_object()) print_trim(j["trim"]);
   if (j.contains("derivatives") && j["derivatives"].is_object())
     print_derivatives(j["derivatives"]);
+  if (j.contains("derivatives") && j["derivatives"].is_object() &&
+      j["derivatives"].contains("modes") && j["derivatives"]["modes"].is_array())
+    print_modes(j["derivatives"]["modes"]);
   if (j.contains("timing")) {
     const auto& t = j["timing"];
     std::cout << "  " << t.value("steps", 0LL) << " steps, " << t.value("sim_time_s", 0.0)

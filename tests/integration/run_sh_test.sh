@@ -105,6 +105,9 @@ x = r["restarts"]
 assert len(x) == 1 and x[0]["service"] == "rotor" and x[0]["rolled_back_to"] % 250 == 0 \
     and x[0]["step"] > x[0]["rolled_back_to"] and x[0]["lost_s"] > 0, x
 PY
+"$src/build/bin/heliflex-report" "$restarted" >"$work/summary.txt"
+grep -q "rigid-body modes about the trim" "$work/summary.txt" && grep -q "period .* s, damping ratio" "$work/summary.txt" ||
+  { echo "heliflex-report: no rigid-body modes"; cat "$work/summary.txt"; exit 1; }
 "$src/build/bin/heliflex-sim" --scenario "$src/deploy/scenarios/default.yaml" --out "$work/sim-main" >/dev/null 2>&1
 for f in controls.csv airframe_state.csv rotor_loads.csv rotor_state.csv blade_loads.csv; do
   cmp -s "$restarted/$f" "$work/sim-main/$f" || { echo "$f: the restarted run differs from heliflex-sim"; exit 1; }

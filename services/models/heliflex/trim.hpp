@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "heliflex/airframe/airframe.hpp"
+#include "heliflex/flight_modes.hpp"
 #include "heliflex/models.hpp"
 #include "heliflex/scenario.hpp"
 
@@ -184,6 +185,7 @@ struct Derivatives {
   Eigen::Matrix<double, 6, 6> A;
   Eigen::Matrix<double, 6, 4> B;
   int evaluations = 0;
+  RigidBodyTrim about;  // the trim they are taken about (for the modes: flight_modes.hpp)
 };
 Derivatives stability_derivatives(const Scenario& s, const TrimSolution& trim,
                                   const TrimOptions& opt = {});

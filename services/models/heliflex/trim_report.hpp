@@ -16,8 +16,12 @@ nlohmann::json trim_json(const TrimSolution& t, double wall_s);
 inline double derivative(const Derivatives& d, const Table1Row& r) {
   return r.control ? d.B(r.row, r.col) : d.A(r.row, r.col);
 }
-// report.json "derivatives": the Table 1 names, units, the full A and B matrices, wall_s.
+// report.json "derivatives": the Table 1 names, units, the full A and B matrices, wall_s, and
+// the rigid-body modes about the trim ("modes", modes_json).
 nlohmann::json derivatives_json(const Derivatives& d, double wall_s);
+// The modes as report.json lists them: real, imag (1/s), damping_ratio, and period_s for a
+// complex pair, time_to_half_s or time_to_double_s; most unstable first, a pair once.
+nlohmann::json modes_json(const FlightModes& m);
 // One log line per iteration, one for the trim, one for the derivatives.
 void log_trim(const TrimSolution& t);
 void log_derivatives(const Derivatives& d);
