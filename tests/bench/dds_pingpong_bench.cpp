@@ -41,6 +41,7 @@
 
 #include "heliflex/dds/node.hpp"
 #include "heliflex/report.hpp"
+#include "pipe_floor.hpp"
 #include "process.hpp"
 
 using namespace heliflex::dds;
@@ -77,6 +78,22 @@ const Config& config_named(const std::string& n) {
   throw std::invalid_argument("unknown configuration '" + n + "'");
 }
 
+// What heliflex's lockstep data QoS sets on both ends (node.cpp, QosClass::kData): volatile,
+// KEEP_LAST 1024 of one instance; data-sharing on or off.
+template <class Qos>
+void lockstep_data(Qos& q, bool data_sharing) {
+  q.durability().kind = fdds::VOLATILE_DURABILITY_QOS;
+  q.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
+  q.history().depth = 1024;
+  q.resource_limits().max_instances = 1;
+  q.resource_limits().max_samples_per_instance = 1024;
+  q.resource_limits().max_samples = 1024;
+  if (data_sharing)
+    q.data_sharing().on("");
+  else
+    q.data_sharing().off();
+}
+
 // A writer and a reader with the configuration's QoS, on a participant of heliflex's built-in
 // profile (Node). The writer's QoS is heliflex's lockstep data QoS (node.cpp, QosClass::kData)
 // with data-sharing as configured.
@@ -96,37 +113,19 @@ class Endpoints {
     fdds::DataWriterQos wq = pub_->get_default_datawriter_qos();
     wq.reliability().kind =
         c.best_effort_writer ? fdds::BEST_EFFORT_RELIABILITY_QOS : fdds::RELIABLE_RELIABILITY_QOS;
-    wq.durability().kind = fdds::VOLATILE_DURABILITY_QOS;
-    wq.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
-    wq.history().depth = 1024;
-    wq.resource_limits().max_instances = 1;
-    wq.resource_limits().max_samples_per_instance = 1024;
-    wq.resource_limits().max_samples = 1024;
     wq.reliable_writer_qos().times.heartbeatPeriod = eprosima::fastrtps::Duration_t(0, 20'000'000);
     wq.reliable_writer_qos().times.nackResponseDelay = eprosima::fastrtps::Duration_t(0, 0);
     wq.reliable_writer_qos().times.nackSupressionDuration =
         eprosima::fastrtps::Duration_t(0, 10'000'000);
     wq.reliable_writer_qos().disable_heartbeat_piggyback = true;
     wq.publish_mode().kind = fdds::SYNCHRONOUS_PUBLISH_MODE;
-    if (c.data_sharing)
-      wq.data_sharing().on("");  // fails loudly (no writer) where it cannot be used
-    else
-      wq.data_sharing().off();
+    lockstep_data(wq, c.data_sharing);  // data-sharing on(): no writer where it cannot be used
     writer_ = pub_->create_datawriter(out, wq);
     fdds::DataReaderQos rq = sub_->get_default_datareader_qos();
     rq.reliability().kind =
         c.reliable_reader ? fdds::RELIABLE_RELIABILITY_QOS : fdds::BEST_EFFORT_RELIABILITY_QOS;
-    rq.durability().kind = fdds::VOLATILE_DURABILITY_QOS;
-    rq.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
-    rq.history().depth = 1024;
-    rq.resource_limits().max_instances = 1;
-    rq.resource_limits().max_samples_per_instance = 1024;
-    rq.resource_limits().max_samples = 1024;
+    lockstep_data(rq, c.data_sharing);
     rq.reliable_reader_qos().times.heartbeatResponseDelay = eprosima::fastrtps::Duration_t(0, 0);
-    if (c.data_sharing)
-      rq.data_sharing().on("");
-    else
-      rq.data_sharing().off();
     reader_ = sub_->create_datareader(in, rq);
     if (!writer_ || !reader_)
       throw std::runtime_error(std::string("Fast DDS refused the endpoints of '") + c.name + "'");
@@ -304,36 +303,12 @@ Result ping(const Config& c, int domain, int n) {
   return r;
 }
 
-// The machine's floor: a one-byte ping-pong through two pipes between two processes.
+// The machine's floor: a pipe ping-pong between two processes.
 Result pipe_floor(int n) {
-  int a[2], b[2];
+  const heliflex::test::PipeFloor f = heliflex::test::pipe_floor_round_trips(n);
   Result r;
-  if (pipe(a) != 0 || pipe(b) != 0) return r;
-  const pid_t child = fork();
-  if (child == 0) {
-    close(a[1]);
-    close(b[0]);
-    char ch;
-    while (read(a[0], &ch, 1) == 1)
-      if (write(b[1], &ch, 1) != 1) break;
-    _exit(0);
-  }
-  close(a[0]);
-  close(b[1]);
-  std::vector<double> rtt;
-  rtt.reserve(static_cast<std::size_t>(n));
-  for (int i = 0; i < n + 2000; ++i) {
-    char ch = 'x';
-    const auto s = Clock::now();
-    if (write(a[1], &ch, 1) != 1 || read(b[0], &ch, 1) != 1) break;
-    if (i >= 2000)
-      rtt.push_back(std::chrono::duration<double, std::micro>(Clock::now() - s).count());
-  }
-  close(a[1]);
-  close(b[0]);
-  waitpid(child, nullptr, 0);
-  if (rtt.size() < static_cast<std::size_t>(n)) return r;
-  const auto st = heliflex::latency_stats(rtt);
+  if (f.rtt_us.size() < static_cast<std::size_t>(n)) return r;
+  const auto st = heliflex::latency_stats(f.rtt_us);
   r.median_us = st.median_us;
   r.p99_us = st.p99_us;
   r.ok = true;

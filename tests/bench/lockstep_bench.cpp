@@ -16,6 +16,7 @@
 
 #include "heliflex/harness.hpp"
 #include "heliflex/report.hpp"
+#include "pipe_floor.hpp"
 #include "process.hpp"
 
 using namespace heliflex;
@@ -96,39 +97,12 @@ Row distributed(const std::string& bin, const std::filesystem::path& dir, const 
   return r;
 }
 
-// The machine's floor for a lockstep hop pair: a one-byte ping-pong through two pipes between
-// two processes (the parent times it). Median and p99 of `n` round trips after 2000 warm-up.
+// The machine's floor for a lockstep hop pair: a pipe ping-pong between two processes (median
+// and p99 of `n` round trips after 2000 warm-up).
 Row pipe_floor(int n) {
-  int a[2], b[2];
-  if (pipe(a) != 0 || pipe(b) != 0) return {};
-  const pid_t child = fork();
-  if (child == 0) {
-    close(a[1]);  // else the child's own write end keeps its read from seeing the end
-    close(b[0]);
-    char c;
-    while (read(a[0], &c, 1) == 1)
-      if (write(b[1], &c, 1) != 1) break;
-    _exit(0);
-  }
-  close(a[0]);
-  close(b[1]);
-  std::vector<double> rtt;
-  rtt.reserve(static_cast<std::size_t>(n));
-  const auto t0 = std::chrono::steady_clock::now();
-  for (int i = 0; i < n + 2000; ++i) {
-    char c = 'x';
-    const auto s = std::chrono::steady_clock::now();
-    if (write(a[1], &c, 1) != 1 || read(b[0], &c, 1) != 1) break;
-    if (i >= 2000)
-      rtt.push_back(
-          std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - s).count());
-  }
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  close(a[1]);
-  close(b[0]);
-  waitpid(child, nullptr, 0);
-  const auto st = latency_stats(rtt);
-  return Row{"pipe ping-pong (floor)", wall, double(rtt.size()), st.median_us, st.p99_us};
+  const heliflex::test::PipeFloor f = heliflex::test::pipe_floor_round_trips(n);
+  const auto st = latency_stats(f.rtt_us);
+  return Row{"pipe ping-pong (floor)", f.wall_s, double(f.rtt_us.size()), st.median_us, st.p99_us};
 }
 
 Row best_of(int repeats, const std::function<Row()>& f) {
