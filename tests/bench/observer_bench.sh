@@ -69,6 +69,8 @@ if [ -n "$scenario" ]; then
   duration=300  # only the observers' own time limits (they are stopped at the run's end)
 fi
 
+ticks() { awk '{print $14 + $15}' "/proc/$1/stat" 2>/dev/null; }  # user + system CPU of PID
+
 one_run() {  # one_run CONDITION OUT -> prints the CTR
   local c="$1" out="$2" d="$domain" obs="" 
   mkdir -p "$out"
@@ -97,7 +99,19 @@ one_run() {  # one_run CONDITION OUT -> prints the CTR
   local req=()
   case "$c" in reliable|reliable-hdf5|besteffort|stopped|killed) req=(--require-monitor) ;; esac
   "$bin/heliflex-supervisor" --domain "$d" --scenario "$sc" --out "$out" "${req[@]}" >"$out/supervisor.log" 2>&1 &
-  local sup=$!
+  local sup=$! sampler=""
+  # The observer's own CPU time during the run (user + system clock ticks, from the run's start
+  # to its end or the observer's death), sampled every 50 ms.
+  if [ -n "$obs" ]; then
+    local t0 s0
+    t0="$(ticks "$obs")"
+    s0="$(date +%s.%N)"
+    (while kill -0 "$sup" 2>/dev/null; do
+       t="$(ticks "$obs")" && [ -n "$t" ] && echo "$((t - t0)) $(awk -v a="$(date +%s.%N)" -v b="$s0" 'BEGIN { print a - b }')" >"$out/observer_ticks"
+       sleep 0.05
+     done) &
+    sampler=$!
+  fi
   if [ "$c" = stopped ] || [ "$c" = killed ]; then
     # Once the run is under way (the monitor has recorded 200 steps; at most 20 s).
     for _ in $(seq 1 400); do
@@ -107,6 +121,7 @@ one_run() {  # one_run CONDITION OUT -> prints the CTR
     if [ "$c" = stopped ]; then kill -STOP "$obs"; else kill -KILL "$obs"; fi
   fi
   wait "$sup" || true
+  [ -n "$sampler" ] && { wait "$sampler" 2>/dev/null || true; }
   for p in "${pids[@]}"; do
     if [ "$p" = "$obs" ] || [ "$c" = view ]; then kill -CONT "$p" 2>/dev/null || true; kill -TERM "$p" 2>/dev/null || true; fi
     wait "$p" 2>/dev/null || true
@@ -133,8 +148,18 @@ if [ -n "$scenario" ]; then what="$(basename "$scenario")"; else what="two-mass 
 first="${conditions%% *}"
 flown="$(python3 -c "import json, sys; print(json.load(open(sys.argv[1])).get('scenario'))" "$work/$first-1/report.json")"
 printf "observer cost, %s (scenario '%s'), %d interleaved runs (%s, %s)\n" "$what" "$flown" "$runs" "$(date -u +%F)" "$(hostname)"
-printf "%-14s %-28s %-8s %s\n" condition "CTR per run" median "vs none"
+printf "%-14s %-28s %-8s %-9s %s\n" condition "CTR per run" median "vs none" "observer's CPU while the run was up (cores, per run)"
+tck="$(getconf CLK_TCK)"
 for c in $conditions; do
   med=$(echo ${ctr[$c]} | tr ' ' '\n' | sort -g | awk '{a[NR]=$1} END {print a[int((NR+1)/2)]}')
-  printf "%-14s %-28s %-8.4f %+.1f %%\n" "$c" "$(for v in ${ctr[$c]}; do printf '%.4f ' "$v"; done)" "$med" "$(python3 -c "print(100*(float('$med')/float('$base')-1))")"
+  cores=""
+  for r in $(seq 1 "$runs"); do
+    f="$work/$c-$r/observer_ticks"
+    if [ -f "$f" ]; then
+      cores="$cores $(awk -v tck="$tck" '{ if ($2 > 0) printf "%.2f", $1 / tck / $2; else printf "-" }' "$f")"
+    else
+      cores="$cores -"
+    fi
+  done
+  printf "%-14s %-28s %-8.4f %-9s %s\n" "$c" "$(for v in ${ctr[$c]}; do printf '%.4f ' "$v"; done)" "$med" "$(python3 -c "print('%+.1f %%' % (100*(float('$med')/float('$base')-1)))")" "$cores"
 done
