@@ -1,7 +1,8 @@
 #!/bin/bash
 # Observer cost (issue 14): the two-mass verification run (as fast as possible, D s, default
 # 10) with no observer and with each kind of observer beside it; CTR from report.json,
-# conditions interleaved run by run. Times things: not a ctest test.
+# conditions interleaved run by run, and each observer's own CPU while the run is up (from
+# /proc, every 50 ms). Times things: not a ctest test (ctest runs it briefly: bench.observer_bench_runs).
 #   none       only the services and the supervisor
 #   reliable   heliflex-monitor (RELIABLE readers, records everything)
 #   reliable-hdf5  heliflex-monitor --format hdf5 (the same, recording HDF5 instead of CSV)
