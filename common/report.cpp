@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 
@@ -81,6 +82,18 @@ void write_report(const RunReport& r, const std::string& dir) {
     out << to_json(r).dump(2) << "\n";
   }
   std::filesystem::rename(tmp, std::filesystem::path(dir) / "report.json");
+  if (r.lateness_ms.empty()) return;
+  const auto late_tmp = std::filesystem::path(dir) / "late_steps.csv.tmp";
+  {
+    std::ofstream out(late_tmp);
+    out << "step,t[s],lateness[ms]\n";
+    char line[96];
+    for (const RunReport::LateStep& l : r.late) {
+      std::snprintf(line, sizeof line, "%lld,%.17g,%.3f\n", l.step, l.t_s, l.lateness_ms);
+      out << line;
+    }
+  }
+  std::filesystem::rename(late_tmp, std::filesystem::path(dir) / "late_steps.csv");
 }
 
 }  // namespace heliflex

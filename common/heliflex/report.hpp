@@ -47,11 +47,21 @@ struct RunReport {
   double max_lateness_ms = 0;
   // Paced modes, one per completed step: completion minus the end of its slot (ms, < 0 early).
   std::vector<double> lateness_ms;
+  // Paced modes, each late step in the order completed (a step computed again after a restart
+  // is listed again): written beside report.json as late_steps.csv.
+  struct LateStep {
+    long long step = 0;
+    double t_s = 0;  // simulated time at the step's start
+    double lateness_ms = 0;
+  };
+  std::vector<LateStep> late;
   nlohmann::json extra = nlohmann::json::object();  // trim, derivatives ... (later issues)
 };
 
 nlohmann::json to_json(const RunReport& r);
-// Writes atomically (temp file + rename) so a reader never sees half a report.
+// Writes atomically (temp file + rename) so a reader never sees half a report. A paced run
+// (lateness_ms not empty) also gets late_steps.csv: step, t[s], lateness[ms] of each late step
+// (the header alone when none was late).
 void write_report(const RunReport& r, const std::string& dir);
 
 }  // namespace heliflex

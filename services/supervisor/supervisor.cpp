@@ -649,6 +649,7 @@ class Supervisor {
     std::vector<SteadyClock::time_point> release(static_cast<std::size_t>(n));
     report_.step_latency_us.reserve(static_cast<std::size_t>(n));
     if (paced) report_.lateness_ms.reserve(static_cast<std::size_t>(n));
+    if (paced) report_.late.reserve(1024);
     status_.set_state(heliflex::SERVICE_RUNNING);
     start_ = SteadyClock::now();
     if (s_.restart_on_fault > 0) publish_config("-", -1);  // under way: nobody joins now
@@ -691,6 +692,7 @@ class Supervisor {
             const double late_s = seconds_since(start_) - slot_begin_s(k + 1);
             report_.lateness_ms.push_back(late_s * 1e3);
             if (late_s > 0) {
+              report_.late.push_back({k, static_cast<double>(k) * s_.dt_s, late_s * 1e3});
               ++report_.late_steps;
               report_.max_lateness_ms = std::max(report_.max_lateness_ms, late_s * 1e3);
             }

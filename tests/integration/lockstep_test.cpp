@@ -1,7 +1,9 @@
 // Integration tests of the distributed lockstep with real processes (issue: foundation).
 // Each test has its own DDS domain id (see ctest labels in tests/CMakeLists.txt).
+#include <algorithm>
 #include <chrono>
 #include <csignal>
+#include <cstdio>
 #include <set>
 #include <sstream>
 #include <thread>
@@ -145,6 +147,23 @@ TEST_F(Lockstep, RealTimeRunReportsLateness) {
   // A step completes after its slot starts: lateness > -slot length.
   EXPECT_GT(l["p50"].get<double>(), -2.0);
   EXPECT_EQ(t["late_steps"].get<long long>() > 0, l["max"].get<double>() > 0);
+  // late_steps.csv lists each late step, with its lateness, as many as report.json counts.
+  std::istringstream late(read_file(dir_ / "run" / "late_steps.csv"));
+  std::string row;
+  ASSERT_TRUE(std::getline(late, row));
+  EXPECT_EQ(row, "step,t[s],lateness[ms]");
+  long long rows = 0;
+  while (std::getline(late, row)) {
+    ++rows;
+    long long step = -1;
+    double t_s = -1, ms = -1;
+    ASSERT_EQ(std::sscanf(row.c_str(), "%lld,%lf,%lf", &step, &t_s, &ms), 3) << row;
+    EXPECT_TRUE(step >= 0 && step < 500) << row;
+    EXPECT_NEAR(t_s, 0.002 * static_cast<double>(step), 1e-12) << row;
+    EXPECT_GT(ms, 0.0) << row;
+    EXPECT_LE(ms, l["max"].get<double>() + 1e-3) << row;
+  }
+  EXPECT_EQ(rows, t["late_steps"].get<long long>());
   run_sim(sc, "sim");
   for (const char* f : kRecordedTopics)
     EXPECT_EQ(read_file(dir_ / "run" / f), read_file(dir_ / "sim" / f)) << f;
@@ -169,6 +188,11 @@ TEST_F(Lockstep, RunFallingBehindEndsAtMaxLag) {
   EXPECT_NE(reason.find("model time per step: controls"), std::string::npos) << reason;
   const std::string who = rep["error"]["service"];
   EXPECT_TRUE(who == "rotor" || who == "airframe" || who == "controls") << who;
+  // The failed run's late steps are on disk too, every one that report.json counts.
+  const std::string late = read_file(dir_ / "run" / "late_steps.csv");
+  EXPECT_EQ(static_cast<long long>(std::count(late.begin(), late.end(), '\n')) - 1,
+            rep["timing"]["late_steps"].get<long long>());
+  EXPECT_GT(rep["timing"]["late_steps"].get<long long>(), 0);
   for (Process* p : {r.rotor.get(), r.airframe.get(), r.controls.get()}) {
     ASSERT_TRUE(p->wait_for(kProcessDeadline));
     EXPECT_EQ(*p->exit_code(), 4);
