@@ -56,14 +56,16 @@ nlohmann::json to_json(const RunReport& r) {
                               {"recorded_step", o.recorded_step}});
   }
   const LatencyStats lat = latency_stats(r.step_latency_us);
+  double max_late_ms = 0;
+  for (const RunReport::LateStep& l : r.late) max_late_ms = std::max(max_late_ms, l.lateness_ms);
   j["timing"] = {
       {"sim_time_s", r.sim_time_s},
       {"wall_s", r.wall_s},
       {"ctr", r.sim_time_s > 0 ? r.wall_s / r.sim_time_s : 0.0},
       {"steps", r.steps},
       {"step_latency_us", {{"median", lat.median_us}, {"p99", lat.p99_us}, {"max", lat.max_us}}},
-      {"late_steps", r.late_steps},
-      {"max_lateness_ms", r.max_lateness_ms}};
+      {"late_steps", static_cast<long long>(r.late.size())},
+      {"max_lateness_ms", max_late_ms}};
   if (!r.lateness_ms.empty()) {
     // The same order statistics as the latency (the function is unit-agnostic).
     const LatencyStats late = latency_stats(r.lateness_ms);

@@ -264,9 +264,7 @@ int depth_of(QosClass q) {
 }
 }  // namespace
 
-fdds::DataWriter* Node::writer(const std::string& topic_name, const fdds::TypeSupport& type,
-                               QosClass qc, bool asynchronous) {
-  fdds::DataWriterQos q = publisher_->get_default_datawriter_qos();
+fdds::DataWriterQos writer_qos(fdds::DataWriterQos q, QosClass qc, bool asynchronous) {
   q.reliability().kind = fdds::RELIABLE_RELIABILITY_QOS;
   q.durability().kind =
       qc == QosClass::kState ? fdds::TRANSIENT_LOCAL_DURABILITY_QOS : fdds::VOLATILE_DURABILITY_QOS;
@@ -314,14 +312,19 @@ fdds::DataWriter* Node::writer(const std::string& topic_name, const fdds::TypeSu
     // able to do that, so the step inputs take the shared-memory transport (the types are
     // bounded, so data-sharing can be switched on with a Fast DDS without the failure).
   }
+  return q;
+}
+
+fdds::DataWriter* Node::writer(const std::string& topic_name, const fdds::TypeSupport& type,
+                               QosClass qc, bool asynchronous) {
+  const fdds::DataWriterQos q =
+      writer_qos(publisher_->get_default_datawriter_qos(), qc, asynchronous);
   fdds::DataWriter* w = publisher_->create_datawriter(topic(topic_name, type), q);
   if (!w) throw std::runtime_error("cannot create writer for " + topic_name);
   return w;
 }
 
-fdds::DataReader* Node::reader(const std::string& topic_name, const fdds::TypeSupport& type,
-                               QosClass qc, bool best_effort, double min_separation_s) {
-  fdds::DataReaderQos q = subscriber_->get_default_datareader_qos();
+fdds::DataReaderQos reader_qos(fdds::DataReaderQos q, QosClass qc, bool best_effort) {
   q.reliability().kind =
       best_effort ? fdds::BEST_EFFORT_RELIABILITY_QOS : fdds::RELIABLE_RELIABILITY_QOS;
   q.durability().kind =
@@ -336,7 +339,14 @@ fdds::DataReader* Node::reader(const std::string& topic_name, const fdds::TypeSu
   q.resource_limits().max_samples = depth_of(qc) * (qc == QosClass::kState ? 256 : 1);
   q.reliable_reader_qos().times.heartbeatResponseDelay = eprosima::fastrtps::Duration_t(0, 0);
   q.data_sharing().off();
+  return q;
+}
+
+fdds::DataReader* Node::reader(const std::string& topic_name, const fdds::TypeSupport& type,
+                               QosClass qc, bool best_effort, double min_separation_s) {
   // Best effort for the step's own inputs: one wake-up per hop, no acknowledgements.
+  const fdds::DataReaderQos q =
+      reader_qos(subscriber_->get_default_datareader_qos(), qc, best_effort);
   fdds::TopicDescription* description = topic(topic_name, type);
   if (min_separation_s > 0) {
     // A decimated reader: the writers send it a sample at most every min_separation_s.

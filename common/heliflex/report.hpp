@@ -43,12 +43,11 @@ struct RunReport {
   long long steps = 0;
   double sim_time_s = 0, wall_s = 0;
   std::vector<double> step_latency_us;  // one per completed step
-  long long late_steps = 0;             // paced modes: steps done after their wall-clock slot
-  double max_lateness_ms = 0;
   // Paced modes, one per completed step: completion minus the end of its slot (ms, < 0 early).
   std::vector<double> lateness_ms;
-  // Paced modes, each late step in the order completed (a step computed again after a restart
-  // is listed again): written beside report.json as late_steps.csv.
+  // Paced modes, each late step (done after its wall-clock slot) in the order completed (a step
+  // computed again after a restart is listed again): written beside report.json as
+  // late_steps.csv; timing.late_steps and timing.max_lateness_ms are its count and maximum.
   struct LateStep {
     long long step = 0;
     double t_s = 0;  // simulated time at the step's start

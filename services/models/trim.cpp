@@ -244,15 +244,19 @@ std::array<double, 6> trim_initial_guess(const Scenario& s) {
 }
 
 namespace {
-// Central differences about the trim of `measure` (a function of a held evaluation returning an
-// Eigen column vector): column j of `state` for u v w p q r, of `control` for the four controls
-// (perturbations 0.5 m/s, 0.02 rad/s, 0.5 deg). The evaluations, in this order: the trim (to
-// settle the rotor), then the state pairs, then the control pairs. Returns their count.
+// The held evaluation's point of a trim.
+TrimPointSpec trim_point_of(const Scenario& s, const TrimSolution& trim) {
+  return trim_point(s, {trim.controls[0], trim.controls[1], trim.controls[2], trim.controls[3],
+                        trim.pitch, trim.roll});
+}
+
+// Central differences about the trim point p0 of `measure` (a function of a held evaluation
+// returning an Eigen column vector): column j of `state` for u v w p q r, of `control` for the four
+// controls (perturbations 0.5 m/s, 0.02 rad/s, 0.5 deg). The evaluations, in this order: the trim
+// (to settle the rotor), then the state pairs, then the control pairs. Returns their count.
 template <class Measure, class M6, class M4>
-int central_differences(const Scenario& s, const TrimSolution& trim, TrimEvaluator& ev,
+int central_differences(const TrimPointSpec& p0, const TrimSolution& trim, TrimEvaluator& ev,
                         Measure&& measure, M6& state, M4& control) {
-  const TrimPointSpec p0 = trim_point(s, {trim.controls[0], trim.controls[1], trim.controls[2],
-                                          trim.controls[3], trim.pitch, trim.roll});
   int evaluations = 0;
   // Every perturbed point starts from the rotor settled at the trim (history-free: the columns'
   // order does not matter).
@@ -289,10 +293,9 @@ int central_differences(const Scenario& s, const TrimSolution& trim, TrimEvaluat
 
 Derivatives stability_derivatives(const Scenario& s, const TrimSolution& trim, TrimEvaluator& ev) {
   Derivatives d;
+  const TrimPointSpec p0 = trim_point_of(s, trim);
   d.evaluations = central_differences(
-      s, trim, ev, [](const HeldEvaluation& e) { return e.airframe.acceleration; }, d.A, d.B);
-  const TrimPointSpec p0 = trim_point(s, {trim.controls[0], trim.controls[1], trim.controls[2],
-                                          trim.controls[3], trim.pitch, trim.roll});
+      p0, trim, ev, [](const HeldEvaluation& e) { return e.airframe.acceleration; }, d.A, d.B);
   d.about = {p0.velocity, p0.pitch, p0.roll, airframe_params(s).gravity};
   return d;
 }
@@ -308,7 +311,7 @@ DerivativeParts derivative_parts(const Scenario& s, const TrimSolution& trim,
     return v;
   };
   DerivativeParts d;
-  d.evaluations = central_differences(s, trim, ev, stacked, A, B);
+  d.evaluations = central_differences(trim_point_of(s, trim), trim, ev, stacked, A, B);
   for (std::size_t k = 0; k < d.A.size(); ++k) {
     d.A[k] = A.middleRows<6>(static_cast<Eigen::Index>(6 * k));
     d.B[k] = B.middleRows<6>(static_cast<Eigen::Index>(6 * k));

@@ -131,11 +131,11 @@ int main(int argc, char** argv) {
               << j["error"].value("step", -1LL) << ": " << j["error"].value("reason", "") << "\n";
   }
   if (j.contains("trim") && j["trim"].is_object()) print_trim(j["trim"]);
-  if (j.contains("derivatives") && j["derivatives"].is_object())
-    print_derivatives(j["derivatives"]);
-  if (j.contains("derivatives") && j["derivatives"].is_object() &&
-      j["derivatives"].contains("modes") && j["derivatives"]["modes"].is_array())
-    print_modes(j["derivatives"]["modes"]);
+  if (j.contains("derivatives") && j["derivatives"].is_object()) {
+    const nlohmann::json& d = j["derivatives"];
+    print_derivatives(d);
+    if (d.contains("modes") && d["modes"].is_array()) print_modes(d["modes"]);
+  }
   if (j.contains("timing")) {
     const auto& t = j["timing"];
     std::cout << "  " << t.value("steps", 0LL) << " steps, " << t.value("sim_time_s", 0.0)

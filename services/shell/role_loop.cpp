@@ -36,11 +36,8 @@ RoleLoop::RoleLoop(Role role, const CommonCli& cli, double wait_config_s, FaultD
   };
   if (step_input(topic::kControlInputs, Side::kWriter))
     controls_out_.emplace(node_, topic::kControlInputs);
-  if (step_input(topic::kControlInputs, Side::kReader)) {
-    controls_in_.emplace(node_, topic::kControlInputs);
-    ws_.attach_condition(controls_in_->reader.condition());
-    ws_.attach_condition(controls_in_->repair.condition());
-  }
+  if (step_input(topic::kControlInputs, Side::kReader))
+    add_input(controls_in_, topic::kControlInputs);
   if (has(topic::kStepInputRequest, Side::kWriter))
     request_w_.emplace(node_, topic::kStepInputRequest, QosClass::kRepair);
   if (has(topic::kStepInputRequest, Side::kReader)) {
@@ -52,14 +49,11 @@ RoleLoop::RoleLoop(Role role, const CommonCli& cli, double wait_config_s, FaultD
     rotor_state_w_.emplace(node_, topic::kRotorState, QosClass::kData);
   if (has(topic::kBladeLoads, Side::kWriter))
     blade_w_.emplace(node_, topic::kBladeLoads, QosClass::kData);
-  if (step_input(topic::kAirframeState, Side::kReader)) add_airframe_reader();
+  if (step_input(topic::kAirframeState, Side::kReader))
+    add_input(airframe_in_, topic::kAirframeState);
   if (step_input(topic::kAirframeState, Side::kWriter))
     airframe_out_.emplace(node_, topic::kAirframeState);
-  if (step_input(topic::kRotorLoads, Side::kReader)) {
-    loads_in_.emplace(node_, topic::kRotorLoads);
-    ws_.attach_condition(loads_in_->reader.condition());
-    ws_.attach_condition(loads_in_->repair.condition());
-  }
+  if (step_input(topic::kRotorLoads, Side::kReader)) add_input(loads_in_, topic::kRotorLoads);
   // Trim (docs/DESIGN.md §4): rotor and airframe answer held evaluations; the airframe
   // takes the rotor's answer; every service flies from the trim result.
   if (has(topic::kTrimResult, Side::kReader)) {
@@ -78,12 +72,6 @@ RoleLoop::RoleLoop(Role role, const CommonCli& cli, double wait_config_s, FaultD
   }
 }
 
-void RoleLoop::add_airframe_reader() {
-  airframe_in_.emplace(node_, topic::kAirframeState);
-  ws_.attach_condition(airframe_in_->reader.condition());
-  ws_.attach_condition(airframe_in_->repair.condition());
-}
-
 void RoleLoop::add_run_endpoints() {
   const auto has = [&](const char* topic, Side side) {
     return takes_part(topic, role_party(role_), side, shape_);
@@ -100,7 +88,8 @@ void RoleLoop::add_run_endpoints() {
   }
   // SCAS: the controls of step k wait for the airframe state of step k, and ask for it again
   // when it is lost, like the rotor.
-  if (has(topic::kAirframeState, Side::kReader) && !airframe_in_) add_airframe_reader();
+  if (has(topic::kAirframeState, Side::kReader) && !airframe_in_)
+    add_input(airframe_in_, topic::kAirframeState);
   if (has(topic::kStepInputRequest, Side::kWriter) && !request_w_)
     request_w_.emplace(node_, topic::kStepInputRequest, QosClass::kRepair);
 }

@@ -43,8 +43,13 @@ class RoleLoop {
   int run();
 
  private:
-  // The step's airframe state and its repairs (the rotor; the controls with SCAS).
-  void add_airframe_reader();
+  // A step input's reader and its repair twin, both waited on in the step's wait set.
+  template <class Port>
+  void add_input(std::optional<Port>& port, const char* topic) {
+    port.emplace(node_, topic);
+    ws_.attach_condition(port->reader.condition());
+    ws_.attach_condition(port->repair.condition());
+  }
   // This role's endpoints on the conditional edges of the topic table that the run has
   // (shape_): checkpoint parts, resume states, a live pilot, the SCAS edges.
   void add_run_endpoints();

@@ -691,11 +691,8 @@ class Supervisor {
           if (paced) {
             const double late_s = seconds_since(start_) - slot_begin_s(k + 1);
             report_.lateness_ms.push_back(late_s * 1e3);
-            if (late_s > 0) {
+            if (late_s > 0)
               report_.late.push_back({k, static_cast<double>(k) * s_.dt_s, late_s * 1e3});
-              ++report_.late_steps;
-              report_.max_lateness_ms = std::max(report_.max_lateness_ms, late_s * 1e3);
-            }
           }
         }
         completed_ = done;

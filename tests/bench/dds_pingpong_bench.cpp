@@ -78,25 +78,8 @@ const Config& config_named(const std::string& n) {
   throw std::invalid_argument("unknown configuration '" + n + "'");
 }
 
-// What heliflex's lockstep data QoS sets on both ends (node.cpp, QosClass::kData): volatile,
-// KEEP_LAST 1024 of one instance; data-sharing on or off.
-template <class Qos>
-void lockstep_data(Qos& q, bool data_sharing) {
-  q.durability().kind = fdds::VOLATILE_DURABILITY_QOS;
-  q.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
-  q.history().depth = 1024;
-  q.resource_limits().max_instances = 1;
-  q.resource_limits().max_samples_per_instance = 1024;
-  q.resource_limits().max_samples = 1024;
-  if (data_sharing)
-    q.data_sharing().on("");
-  else
-    q.data_sharing().off();
-}
-
 // A writer and a reader with the configuration's QoS, on a participant of heliflex's built-in
-// profile (Node). The writer's QoS is heliflex's lockstep data QoS (node.cpp, QosClass::kData)
-// with data-sharing as configured.
+// profile (Node).
 class Endpoints {
  public:
   using Sample = heliflex::AirframeState;
@@ -110,22 +93,15 @@ class Endpoints {
     fdds::Topic* out = p->create_topic(out_topic, type_.get_type_name(), fdds::TOPIC_QOS_DEFAULT);
     fdds::Topic* in = p->create_topic(in_topic, type_.get_type_name(), fdds::TOPIC_QOS_DEFAULT);
     if (!pub_ || !sub_ || !out || !in) throw std::runtime_error("cannot create the topics");
-    fdds::DataWriterQos wq = pub_->get_default_datawriter_qos();
-    wq.reliability().kind =
-        c.best_effort_writer ? fdds::BEST_EFFORT_RELIABILITY_QOS : fdds::RELIABLE_RELIABILITY_QOS;
-    wq.reliable_writer_qos().times.heartbeatPeriod = eprosima::fastrtps::Duration_t(0, 20'000'000);
-    wq.reliable_writer_qos().times.nackResponseDelay = eprosima::fastrtps::Duration_t(0, 0);
-    wq.reliable_writer_qos().times.nackSupressionDuration =
-        eprosima::fastrtps::Duration_t(0, 10'000'000);
-    wq.reliable_writer_qos().disable_heartbeat_piggyback = true;
-    wq.publish_mode().kind = fdds::SYNCHRONOUS_PUBLISH_MODE;
-    lockstep_data(wq, c.data_sharing);  // data-sharing on(): no writer where it cannot be used
+    // heliflex's lockstep data QoS (QosClass::kData), with this configuration's reliability
+    // and data-sharing (on(): no writer where data-sharing cannot be used).
+    fdds::DataWriterQos wq = writer_qos(pub_->get_default_datawriter_qos(), QosClass::kData);
+    if (c.best_effort_writer) wq.reliability().kind = fdds::BEST_EFFORT_RELIABILITY_QOS;
+    if (c.data_sharing) wq.data_sharing().on("");
     writer_ = pub_->create_datawriter(out, wq);
-    fdds::DataReaderQos rq = sub_->get_default_datareader_qos();
-    rq.reliability().kind =
-        c.reliable_reader ? fdds::RELIABLE_RELIABILITY_QOS : fdds::BEST_EFFORT_RELIABILITY_QOS;
-    lockstep_data(rq, c.data_sharing);
-    rq.reliable_reader_qos().times.heartbeatResponseDelay = eprosima::fastrtps::Duration_t(0, 0);
+    fdds::DataReaderQos rq =
+        reader_qos(sub_->get_default_datareader_qos(), QosClass::kData, !c.reliable_reader);
+    if (c.data_sharing) rq.data_sharing().on("");
     reader_ = sub_->create_datareader(in, rq);
     if (!writer_ || !reader_)
       throw std::runtime_error(std::string("Fast DDS refused the endpoints of '") + c.name + "'");

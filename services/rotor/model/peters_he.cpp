@@ -168,19 +168,10 @@ void PetersHeInflow::set_state(const State& s) {
   if (s.alpha.size() != s_.alpha.size() || s.beta.size() != s_.beta.size() ||
       s.prev_tau_c.size() != s_.alpha.size() || s.prev_tau_s.size() != s_.beta.size())
     throw std::invalid_argument("PetersHeInflow::set_state: state of another model");
-  s_.alpha = s.alpha;
-  s_.beta = s.beta;
-  s_.prev_tau_c = s.prev_tau_c;
-  s_.prev_tau_s = s.prev_tau_s;
-  s_.have_prev_tau = s.have_prev_tau;
-  s_.psi_wind = s.psi_wind;
-  s_.lambda_mean = s.lambda_mean;
+  s_ = s;
   // The matrices and their factorisation are functions of (X, vt, v, odt): rebuilt as they were.
-  build_L(s.X);
-  if (s.odt > 0)
-    factorise(s.vt, s.v, s.odt);
-  else
-    s_.vt = s.vt, s_.v = s.v, s_.odt = s.odt;
+  build_L(s_.X);
+  if (s_.odt > 0) factorise(s_.vt, s_.v, s_.odt);
   passage_dt_ = -1;                                        // recomputed from dt
   cached_psi_ = std::numeric_limits<double>::quiet_NaN();  // of the old states
 }

@@ -88,6 +88,11 @@ class MatchTracker final : public fdds::DataWriterListener {
   std::set<eprosima::fastrtps::rtps::GUID_t> readers_;
 };
 
+// heliflex's QoS of a class set on `q` (the publisher's or subscriber's default): what every
+// Node writer and reader of that class has (node.cpp tells why each value is what it is).
+fdds::DataWriterQos writer_qos(fdds::DataWriterQos q, QosClass qos, bool asynchronous = false);
+fdds::DataReaderQos reader_qos(fdds::DataReaderQos q, QosClass qos, bool best_effort = false);
+
 class Node {
  public:
   Node(const DdsOptions& opt, const std::string& participant_name);
