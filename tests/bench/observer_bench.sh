@@ -116,7 +116,7 @@ one_run() {  # one_run CONDITION OUT -> prints the CTR
   if [ "$c" = stopped ] || [ "$c" = killed ]; then
     # Once the run is under way (the monitor has recorded 200 steps; at most 20 s).
     for _ in $(seq 1 400); do
-      [ "$(wc -l < "$out/rec/controls.csv" 2>/dev/null || echo 0)" -gt 200 ] && break
+      [ "$(wc -l 2>/dev/null < "$out/rec/controls.csv" || echo 0)" -gt 200 ] && break
       sleep 0.05
     done
     if [ "$c" = stopped ]; then kill -STOP "$obs"; else kill -KILL "$obs"; fi
