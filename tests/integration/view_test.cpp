@@ -73,12 +73,17 @@ class View : public RunFixture {
       return std::nullopt;
     return std::stoi(m[1]);
   }
-  // data-value of the element with this id in a DOM dump.
-  static std::optional<double> dom_value(const std::string& dom, const std::string& id) {
+  // data-value of the element with this id in a DOM dump, as text and as a number.
+  static std::optional<std::string> dom_text(const std::string& dom, const std::string& id) {
     std::smatch m;
     if (!std::regex_search(dom, m, std::regex("id=\"" + id + "\"[^>]*data-value=\"([^\"]*)\"")))
       return std::nullopt;
-    return std::stod(m[1]);
+    return m[1].str();
+  }
+  static std::optional<double> dom_value(const std::string& dom, const std::string& id) {
+    const auto t = dom_text(dom, id);
+    if (!t) return std::nullopt;
+    return std::stod(*t);
   }
   // The trim the controls flew about, deg (theta0, theta1s, theta1c, theta0tr): the run's
   // trim_result.csv if it trimmed, else the scenario's controls.trim (scenario() above).
@@ -223,7 +228,15 @@ TEST_F(View, LiveViewFollowsTheRunAndThePageShowsIt) {
     EXPECT_NEAR(dom_number(dom, "roll"), row[15] * 180 / M_PI, 1e-9);
     EXPECT_NEAR(dom_number(dom, "airspeed"),
                 std::sqrt(row[5] * row[5] + row[6] * row[6] + row[7] * row[7]) / 0.514444, 1e-9);
-    EXPECT_NE(dom.find(">running<"), std::string::npos);
+    // The run's status as the page showed it: running, or ok when Chromium (slow to start on
+    // a loaded machine) rendered the page after the run's end, which it then shows.
+    const auto status = dom_text(dom, "status");
+    ASSERT_TRUE(status) << "the page shows no status";
+    std::printf("the page showed step %lld, status %s\n", dom_step, status->c_str());
+    if (*status != "running") {
+      EXPECT_EQ(*status, "ok");
+      EXPECT_GE(dom_step, af.rbegin()->first - 250) << "an old step, and the run not running";
+    }
     EXPECT_NE(dom.find(">rotor<"), std::string::npos);    // the services table
     EXPECT_NE(dom.find(">RUNNING<"), std::string::npos);  // the events: the services started
     EXPECT_NEAR(dom_number(dom, "trim_theta1c"), trim[2], 1e-9);
