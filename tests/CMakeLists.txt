@@ -157,9 +157,10 @@ target_include_directories(dds_pingpong_bench PRIVATE support)
 target_compile_definitions(dds_pingpong_bench PRIVATE HELIFLEX_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
 target_link_libraries(dds_pingpong_bench PRIVATE heliflex_dds)
 target_compile_options(dds_pingpong_bench PRIVATE ${HELIFLEX_WARNINGS})
-# The bench itself is run by hand; this runs every configuration once, briefly (domains 224-230).
+# The bench itself is run by hand; this runs every configuration and every matched-reader count
+# once, briefly (domains 224-230).
 add_test(NAME bench.dds_pingpong_every_configuration
-         COMMAND dds_pingpong_bench --round-trips 200 --repeats 1 --domain 224)
+         COMMAND dds_pingpong_bench --round-trips 200 --repeats 1 --writes 200 --domain 224)
 set_tests_properties(bench.dds_pingpong_every_configuration PROPERTIES LABELS integration TIMEOUT 120)
 # observer_bench.sh briefly, with --scenario and a Cyclone DDS reader (domains 231-232): each
 # condition's run must end ok with a CTR, and fly the scenario given.

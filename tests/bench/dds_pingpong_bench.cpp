@@ -14,9 +14,13 @@
 // step, from one completion to the next). A best-effort sample that is lost stalls the chain;
 // the main thread then writes the ping again after 100 ms, and the row counts it.
 //
-//   dds_pingpong_bench [--round-trips N] [--repeats R] [--domain D]    prints the table (domains
-//       D to D + 7); exits 1 if a configuration failed
+// Then the writer's cost per matched reader (an observer's cost, whatever the reader does):
+// the writing process's CPU per write with none, one and two readers of each kind (kSinks).
+//
+//   dds_pingpong_bench [--round-trips N] [--repeats R] [--writes W] [--domain D]    prints the
+//       tables (domains D to D + 7); exits 1 if a configuration failed
 //   dds_pingpong_bench --pong CONFIG --domain D          the echo process (started by the bench)
+//   dds_pingpong_bench --sink KIND --domain D            a reader of the writer-cost table (idem)
 #include <netinet/in.h>
 #include <spdlog/spdlog.h>
 #include <sys/resource.h>
@@ -27,12 +31,15 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <condition_variable>
+#include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <fastdds/dds/core/condition/WaitSet.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
 #include <map>
+#include <memory>
 #include <mutex>
 #include <stdexcept>
 #include <string>
@@ -125,6 +132,11 @@ class Endpoints {
       std::this_thread::sleep_for(std::chrono::milliseconds(5));
     }
     return false;
+  }
+  int writer_matches() const {
+    fdds::PublicationMatchedStatus w;
+    writer_->get_publication_matched_status(w);
+    return w.current_count;
   }
   bool take(Sample& s) {
     fdds::SampleInfo info;
@@ -334,6 +346,91 @@ double udp_send_cpu_us(int n, int bytes) {
   return (us(r1.ru_utime) - us(r0.ru_utime) + us(r1.ru_stime) - us(r0.ru_stime)) / n;
 }
 
+// What one more matched reader costs a heliflex writer per sample (an observer's cost, issue
+// 14): the writing process's CPU time, all its threads (the write, and Fast DDS's own threads
+// sending heartbeats and taking acknowledgements), per write of one AirframeState, one write
+// every 100 us, over loopback UDP (heliflex's default), with K sink processes matched that
+// read as the row says. The writer's QoS is the lockstep data QoS (RELIABLE, KEEP_LAST 1024).
+struct Sink {
+  const char* name;
+  bool reliable;
+  bool stopped;  // SIGSTOPped once matched: it neither takes nor acknowledges
+};
+const Sink kSinks[] = {
+    {"best-effort reader, takes", false, false},
+    {"reliable reader, takes", true, false},
+    {"reliable reader, stopped", true, true},
+};
+constexpr const char* kSinkWriterConfig = "best-effort reader, udp, listener (heliflex default)";
+
+Config sink_config(const Sink& k) {
+  return {k.name, "udp", k.reliable, false, false};
+}
+
+struct Drain final : fdds::DataReaderListener {
+  Endpoints* e = nullptr;
+  Endpoints::Sample s;
+  void on_data_available(fdds::DataReader*) override {
+    while (e->take(s)) {
+    }
+  }
+};
+
+// A sink process: takes every sample in its listener until the bench ends it (at most 120 s).
+int sink(const Sink& k, int domain) {
+  Endpoints e(sink_config(k), domain, "bench/SinkUnused", kPing, "bench-sink");
+  Drain d;
+  d.e = &e;
+  e.listen(&d);
+  std::this_thread::sleep_for(std::chrono::seconds(120));
+  e.listen(nullptr);
+  return 0;
+}
+
+double process_cpu_us() {
+  rusage r{};
+  getrusage(RUSAGE_SELF, &r);
+  auto us = [](const timeval& t) {
+    return 1e6 * static_cast<double>(t.tv_sec) + static_cast<double>(t.tv_usec);
+  };
+  return us(r.ru_utime) + us(r.ru_stime);
+}
+
+// The writing process's CPU per write with `readers` sinks of kind k (none: k unused);
+// NaN if they did not match within 20 s.
+double write_cpu_us(const Sink& k, int readers, int domain, int writes) {
+  const std::string bin = HELIFLEX_BIN_DIR;
+  std::vector<std::unique_ptr<heliflex::test::Process>> sinks;
+  for (int i = 0; i < readers; ++i)
+    sinks.push_back(std::make_unique<heliflex::test::Process>(
+        bin + "/dds_pingpong_bench",
+        std::vector<std::string>{"--sink", k.name, "--domain", std::to_string(domain)},
+        "/tmp/heliflex-pingpong-sink-" + std::to_string(domain) + ".log"));
+  Endpoints e(config_named(kSinkWriterConfig), domain, kPing, "bench/WriterUnused", "bench-writer");
+  const auto until = Clock::now() + std::chrono::seconds(20);
+  while (e.writer_matches() < readers && Clock::now() < until)
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  if (e.writer_matches() < readers) return std::nan("");
+  if (k.stopped)
+    for (auto& p : sinks) p->signal(SIGSTOP);
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));  // let discovery settle
+  Endpoints::Sample s;
+  s.run_id("bench");
+  for (int i = 0; i < 1000; ++i) {  // warm up: the writer's history full, as in a run
+    s.step(i);
+    e.write(s);
+    std::this_thread::sleep_for(std::chrono::microseconds(100));
+  }
+  const double c0 = process_cpu_us();
+  const auto t0 = Clock::now();
+  for (int i = 0; i < writes; ++i) {
+    s.step(1000 + i);
+    e.write(s);
+    std::this_thread::sleep_until(t0 + std::chrono::microseconds(100) * (i + 1));
+  }
+  return (process_cpu_us() - c0) / writes;
+}
+
 double median(std::vector<double> v) {
   if (v.empty()) return 0;
   std::sort(v.begin(), v.end());
@@ -345,7 +442,8 @@ double median(std::vector<double> v) {
 int main(int argc, char** argv) {
   spdlog::set_level(spdlog::level::warn);  // stdout is the table
   int n = 5000, repeats = 3, domain = 152;
-  std::string pong_config;
+  int writes = 5000;
+  std::string pong_config, sink_kind;
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string a = argv[i];
     if (a == "--round-trips")
@@ -356,6 +454,10 @@ int main(int argc, char** argv) {
       domain = std::atoi(argv[i + 1]);
     else if (a == "--pong")
       pong_config = argv[i + 1];
+    else if (a == "--sink")
+      sink_kind = argv[i + 1];
+    else if (a == "--writes")
+      writes = std::atoi(argv[i + 1]);
     else {
       std::fprintf(stderr, "dds_pingpong_bench: unknown argument '%s' (see the file's header)\n",
                    a.c_str());
@@ -366,10 +468,18 @@ int main(int argc, char** argv) {
     if (domain < 0 || domain > 232) return 2;
     return pong(config_named(pong_config), domain);
   }
-  if (n < 100 || n > 1'000'000 || repeats < 1 || repeats > 20 || domain < 0 || domain > 225) {
+  if (!sink_kind.empty()) {
+    if (domain < 0 || domain > 232) return 2;
+    for (const Sink& k : kSinks)
+      if (sink_kind == k.name) return sink(k, domain);
+    std::fprintf(stderr, "dds_pingpong_bench: unknown --sink '%s'\n", sink_kind.c_str());
+    return 2;
+  }
+  if (n < 100 || n > 1'000'000 || repeats < 1 || repeats > 20 || domain < 0 || domain > 225 ||
+      writes < 100 || writes > 1'000'000) {
     std::fprintf(stderr,
                  "dds_pingpong_bench: --round-trips in [100, 1000000], --repeats in [1, 20], "
-                 "--domain in [0, 225] (it uses D to D + 7)\n");
+                 "--writes in [100, 1000000], --domain in [0, 225] (it uses D to D + 7)\n");
     return 2;
   }
 
@@ -426,5 +536,38 @@ int main(int argc, char** argv) {
   for (const int bytes : {200, 1000, 4000})
     std::printf(" %d B %.1f us;", bytes, udp_send_cpu_us(20000, bytes));
   std::printf("\n");
-  return failed.empty() ? 0 : 1;
+
+  // The writer's cost per matched reader, interleaved: every repeat measures no reader, then
+  // one and two of each kind.
+  std::map<std::string, std::vector<double>> cost;
+  int wd = 0;  // domains D to D + 6, in turn
+  bool cost_failed = false;
+  for (int rep = 0; rep < repeats; ++rep) {
+    cost["none"].push_back(write_cpu_us(kSinks[0], 0, domain + wd++ % 7, writes));
+    for (const Sink& k : kSinks)
+      for (const int readers : {1, 2}) {
+        const double c = write_cpu_us(k, readers, domain + wd++ % 7, writes);
+        if (std::isnan(c)) {
+          std::fprintf(stderr, "%s x %d: the sinks did not match in 20 s\n", k.name, readers);
+          cost_failed = true;
+          continue;
+        }
+        cost[std::string(k.name) + " x " + std::to_string(readers)].push_back(c);
+      }
+  }
+  const double none = median(cost["none"]);
+  std::printf(
+      "\nThe writing process's CPU per write (all its threads), one AirframeState every 100 us "
+      "over loopback UDP, %d writes, %d interleaved repeats (median)\n",
+      writes, repeats);
+  std::printf("| matched readers | CPU per write (us) | more than none (us) |\n|---|---|---|\n");
+  std::printf("| none | %.1f | 0 |\n", none);
+  for (const Sink& k : kSinks)
+    for (const int readers : {1, 2}) {
+      const std::string name = std::string(k.name) + " x " + std::to_string(readers);
+      if (cost[name].empty()) continue;
+      std::printf("| %s | %.1f | %+.1f |\n", name.c_str(), median(cost[name]),
+                  median(cost[name]) - none);
+    }
+  return failed.empty() && !cost_failed ? 0 : 1;
 }
