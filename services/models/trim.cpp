@@ -243,13 +243,12 @@ std::array<double, 6> trim_initial_guess(const Scenario& s) {
   return {theta0, 0.0, 0.0, theta_tr, pitch, 0.0};
 }
 
-namespace {
-// The held evaluation's point of a trim.
 TrimPointSpec trim_point_of(const Scenario& s, const TrimSolution& trim) {
   return trim_point(s, {trim.controls[0], trim.controls[1], trim.controls[2], trim.controls[3],
                         trim.pitch, trim.roll});
 }
 
+namespace {
 // Central differences about the trim point p0 of `measure` (a function of a held evaluation
 // returning an Eigen column vector): column j of `state` for u v w p q r, of `control` for the four
 // controls (perturbations 0.5 m/s, 0.02 rad/s, 0.5 deg). The evaluations, in this order: the trim
@@ -439,8 +438,7 @@ TrimRun trim_for_flight(const Scenario& s, TrimEvaluator& ev, const TrimOptions&
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
     // Back to the trim: the flight continues from the rotor settled there.
     const TrimSolution& t = run.trim;
-    TrimPointSpec p = trim_point(
-        s, {t.controls[0], t.controls[1], t.controls[2], t.controls[3], t.pitch, t.roll});
+    TrimPointSpec p = trim_point_of(s, t);
     p.start_from = t.eval_id;  // from the trim's own evaluation, as the derivatives' first point
     const HeldEvaluation e = ev.evaluate(p);
     run.trim.tail_inflow = e.airframe.tail_inflow;

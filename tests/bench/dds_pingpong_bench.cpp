@@ -303,6 +303,16 @@ Result pipe_floor(int n) {
   return r;
 }
 
+// This process's CPU time so far, all its threads (getrusage: user + system, µs).
+double process_cpu_us() {
+  rusage r{};
+  getrusage(RUSAGE_SELF, &r);
+  auto us = [](const timeval& t) {
+    return 1e6 * static_cast<double>(t.tv_sec) + static_cast<double>(t.tv_usec);
+  };
+  return us(r.ru_utime) + us(r.ru_stime);
+}
+
 // What a writer pays per sample for each reader it reaches over loopback UDP (a monitor, an
 // outside subscriber): the sender's CPU time per sendto of a `bytes` datagram to another
 // process that reads them, over `n` datagrams (getrusage: user + system, µs).
@@ -331,19 +341,15 @@ double udp_send_cpu_us(int n, int bytes) {
   }
   close(rx);
   std::vector<char> msg(static_cast<std::size_t>(bytes), 'x');
-  rusage r0{}, r1{};
-  getrusage(RUSAGE_SELF, &r0);
+  const double c0 = process_cpu_us();
   for (int i = 0; i < n; ++i) {
     sendto(tx, msg.data(), msg.size(), 0, reinterpret_cast<sockaddr*>(&a), sizeof a);
     if (i % 64 == 63) std::this_thread::sleep_for(std::chrono::microseconds(200));  // let it read
   }
-  getrusage(RUSAGE_SELF, &r1);
+  const double c1 = process_cpu_us();
   close(tx);
   waitpid(child, nullptr, 0);
-  auto us = [](const timeval& t) {
-    return 1e6 * static_cast<double>(t.tv_sec) + static_cast<double>(t.tv_usec);
-  };
-  return (us(r1.ru_utime) - us(r0.ru_utime) + us(r1.ru_stime) - us(r0.ru_stime)) / n;
+  return (c1 - c0) / n;
 }
 
 // What one more matched reader costs a heliflex writer per sample (an observer's cost, issue
@@ -385,15 +391,6 @@ int sink(const Sink& k, int domain) {
   std::this_thread::sleep_for(std::chrono::seconds(120));
   e.listen(nullptr);
   return 0;
-}
-
-double process_cpu_us() {
-  rusage r{};
-  getrusage(RUSAGE_SELF, &r);
-  auto us = [](const timeval& t) {
-    return 1e6 * static_cast<double>(t.tv_sec) + static_cast<double>(t.tv_usec);
-  };
-  return us(r.ru_utime) + us(r.ru_stime);
 }
 
 // The writing process's CPU per write with `readers` sinks of kind k (none: k unused);

@@ -67,8 +67,7 @@ TEST(TrimBo105, PowerBudgetBalancesAtEightyKnots) {
   InProcessTrimEvaluator ev(s, opt);
   const TrimSolution t = trim_free_flight(s, ev, opt);
   ASSERT_TRUE(t.converged);
-  const TrimPointSpec p =
-      trim_point(s, {t.controls[0], t.controls[1], t.controls[2], t.controls[3], t.pitch, t.roll});
+  const TrimPointSpec p = trim_point_of(s, t);
   const HeldEvaluation e = ev.evaluate(p);
   const double delivered = e.rotor.force.dot(p.velocity);
   const double other = e.rotor.power - e.rotor.induced_power - e.rotor.profile_power;

@@ -107,6 +107,8 @@ struct HeldEvaluation {
 // The held straight-flight state of trim unknowns x = [controls(4), pitch, roll] at the
 // scenario's flight speed, climb angle and sideslip.
 TrimPointSpec trim_point(const Scenario& s, const std::array<double, 6>& x);
+// The same at a trim's unknowns (its controls, pitch and roll).
+TrimPointSpec trim_point_of(const Scenario& s, const TrimSolution& trim);
 
 // The rotor service's part: marches `rotor` under held controls and airframe one revolution at a
 // time until 1P-periodic, from the start the point names (TrimPointSpec::start_from), and keeps
