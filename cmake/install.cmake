@@ -6,12 +6,12 @@ include(CMakePackageConfigHelpers)
 
 install(TARGETS heliflex-supervisor heliflex-rotor heliflex-airframe heliflex-controls
                 heliflex-monitor heliflex-sim heliflex-report heliflex-modes heliflex-section heliflex-stick
-                heliflex-probe heliflex-view
+                heliflex-probe heliflex-view heliflex-bridge
         RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 # The DDS shells' libraries: needed by the programs, not exported (an outside project that
 # speaks DDS uses the IDL, idl/README.md).
 install(TARGETS heliflex_dds heliflex_shell heliflex_stick heliflex_supervisor heliflex_monitor
-                heliflex_view
+                heliflex_view heliflex_bridge heliflex_bridge_codec
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR} ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(TARGETS heliflex_core heliflex_rotor_model heliflex_airframe_model heliflex_models
                 heliflex_testing

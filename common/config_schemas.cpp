@@ -75,6 +75,19 @@ void fill_scenario(Schema& s) {
       .def(0);
   s.number("flight.roll_deg", -30, 30, "deg", "initial roll attitude (a trim replaces it)").def(0);
 
+  s.section("flight.origin",
+            "where the run's flat earth lies on the WGS-84 ellipsoid (heliflex-bridge's "
+            "FlightGear and DIS outputs; docs in deploy/README.md)");
+  s.number("flight.origin.latitude_deg", -85, 85, "deg", "geodetic latitude of the run's origin")
+      .def(37.618972);
+  s.number("flight.origin.longitude_deg", -180, 180, "deg", "longitude of the run's origin, east +")
+      .def(-122.374889);
+  s.number("flight.origin.heading_deg", -360, 360, "deg", "true heading of the run's x axis")
+      .def(0);
+  s.number("flight.origin.elevation_m", -500, 9000, "m",
+           "height above the ellipsoid of the run's z = 0 (its sea level)")
+      .def(0);
+
   s.section("fidelity", "bo105: the rotor model's resolution and options");
   s.integer("fidelity.modes_per_dof", 1, 12, "blade modes per degree of freedom").def(3);
   s.integer("fidelity.elements", 4, 100, "aerodynamic elements per blade").def(20);

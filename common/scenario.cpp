@@ -64,6 +64,11 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& name) {
     if (const auto f = top.optional_child("flight")) {
       s.ground_elevation_m = f->number("ground_elevation_m");
       altitude = f->number("altitude_m");
+      if (const auto o = f->optional_child("origin")) {
+        o->only_keys();
+        s.origin = {o->number("latitude_deg"), o->number("longitude_deg"), o->number("heading_deg"),
+                    o->number("elevation_m")};
+      }
     }
     // No ground for the wind tunnel's held hub, nor under a flight that starts at or below it
     // (flight.altitude_m 0, the default, over sea level): only a flight from above comes down.

@@ -13,7 +13,14 @@ PACKAGES=(
   clang libclang-rt-14-dev
   libsdl2-dev
   libcpp-httplib-dev chromium
+  tshark
 )
+# HELIFLEX_WITH_FLIGHTGEAR=1: FlightGear too, for heliflex-bridge's visual test (about 1.8 GB and
+# 1.5 min; .ci/run asks for it). xvfb and dbus: fgfs renders under xvfb-run and needs a D-Bus
+# session (dbus-run-session).
+if [ "${HELIFLEX_WITH_FLIGHTGEAR:-0}" = 1 ]; then
+  PACKAGES+=(flightgear xvfb xauth dbus)
+fi
 # npm: heliflex-view's build fetches its plotting library from the npm registry. Any npm will do
 # (a machine's own Node.js often brings one); Debian's package only where there is none.
 command -v npm >/dev/null 2>&1 || PACKAGES+=(npm)

@@ -92,3 +92,17 @@ target_compile_options(heliflex_view PRIVATE ${HELIFLEX_WARNINGS})
 add_executable(heliflex-view view/main.cpp)
 target_link_libraries(heliflex-view PRIVATE heliflex_view)
 target_compile_options(heliflex-view PRIVATE ${HELIFLEX_WARNINGS})
+
+# heliflex-bridge: the aircraft to FlightGear (native FDM) and DIS, an observer. Its pure parts
+# (geodesy, the packet encodings, dead reckoning) are heliflex_bridge_codec, which links only the
+# core (Eigen): the unit tests and an embedding program use them without DDS.
+add_library(heliflex_bridge_codec bridge/geodesy.cpp bridge/fg_net_fdm.cpp bridge/dis.cpp)
+target_include_directories(heliflex_bridge_codec PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/bridge)
+target_link_libraries(heliflex_bridge_codec PUBLIC Eigen3::Eigen)
+target_compile_options(heliflex_bridge_codec PRIVATE ${HELIFLEX_WARNINGS})
+add_library(heliflex_bridge bridge/bridge.cpp)
+target_link_libraries(heliflex_bridge PUBLIC heliflex_bridge_codec heliflex_shell)
+target_compile_options(heliflex_bridge PRIVATE ${HELIFLEX_WARNINGS})
+add_executable(heliflex-bridge bridge/main.cpp)
+target_link_libraries(heliflex-bridge PRIVATE heliflex_bridge)
+target_compile_options(heliflex-bridge PRIVATE ${HELIFLEX_WARNINGS})

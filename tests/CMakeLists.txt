@@ -30,6 +30,10 @@ heliflex_gtest(message_fields_tests LABEL unit TIMEOUT 60 LINK heliflex_shell
 heliflex_gtest(min_separation_filter_tests LABEL unit TIMEOUT 60 LINK heliflex_dds
   SOURCES unit/min_separation_filter_test.cpp)
 
+# heliflex-bridge's codecs: geodesy, FlightGear's native FDM, DIS (no DDS linked).
+heliflex_gtest(bridge_codec_tests LABEL unit TIMEOUT 60 LINK heliflex_bridge_codec
+  SOURCES unit/bridge_test.cpp)
+
 # Live and replayed controls, heliflex-stick's script and device mapping (SDL's virtual joystick).
 heliflex_gtest(pilot_tests LABEL unit TIMEOUT 60 LINK heliflex_stick SOURCES unit/pilot_test.cpp)
 
@@ -54,7 +58,7 @@ function(heliflex_process_tests target)
   target_compile_options(${target} PRIVATE ${HELIFLEX_WARNINGS})
   add_dependencies(${target} heliflex-supervisor heliflex-rotor heliflex-airframe
     heliflex-controls heliflex-monitor heliflex-sim heliflex-modes heliflex-section heliflex-probe
-    heliflex-qos-reader heliflex-stick heliflex-view)
+    heliflex-qos-reader heliflex-stick heliflex-view heliflex-bridge)
 endfunction()
 
 heliflex_process_tests(integration_tests integration/lockstep_test.cpp
@@ -239,6 +243,39 @@ else()
   set_tests_properties(fuzz.unavailable PROPERTIES LABELS fuzz SKIP_RETURN_CODE 77)
 endif()
 endif()
+
+# heliflex-bridge beside a real-time run: FlightGear packets and DIS PDUs received on loopback,
+# decoded by the test, by tshark (Debian) and by the Open-DIS project's JavaScript decoder (npm
+# open-dis, fetched at build time by npm ci as the view's plotting library is; nothing of it is
+# committed).
+set(HELIFLEX_DIS_JS ${CMAKE_BINARY_DIR}/dis_js)
+add_custom_command(
+  OUTPUT ${HELIFLEX_DIS_JS}/node_modules/open-dis/package.json ${HELIFLEX_DIS_JS}/decode.js
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${HELIFLEX_DIS_JS}
+  COMMAND ${CMAKE_COMMAND} -E copy ${CMAKE_CURRENT_SOURCE_DIR}/integration/dis-js/package.json
+          ${CMAKE_CURRENT_SOURCE_DIR}/integration/dis-js/package-lock.json
+          ${CMAKE_CURRENT_SOURCE_DIR}/integration/dis-js/decode.js ${HELIFLEX_DIS_JS}
+  COMMAND ${HELIFLEX_NPM} ci --no-audit --no-fund --ignore-scripts --fetch-timeout=60000
+          --fetch-retries=2 --loglevel=error
+  COMMAND ${CMAKE_COMMAND} -E touch ${HELIFLEX_DIS_JS}/node_modules/open-dis/package.json
+  WORKING_DIRECTORY ${HELIFLEX_DIS_JS}
+  DEPENDS integration/dis-js/package.json integration/dis-js/package-lock.json
+          integration/dis-js/decode.js
+  COMMENT "npm ci: the DIS decoder of the bridge tests (open-dis)"
+  VERBATIM)
+add_custom_target(heliflex_dis_js DEPENDS ${HELIFLEX_DIS_JS}/node_modules/open-dis/package.json)
+heliflex_process_tests(bridge_tests integration/bridge_test.cpp)
+target_link_libraries(bridge_tests PRIVATE heliflex_bridge_codec)
+target_compile_definitions(bridge_tests PRIVATE HELIFLEX_DIS_JS_DIR="${HELIFLEX_DIS_JS}")
+add_dependencies(bridge_tests heliflex_dis_js)
+gtest_discover_tests(bridge_tests PROPERTIES LABELS integration TIMEOUT 240)
+
+# The real FlightGear with heliflex-bridge (label visual): skipped where fgfs is not installed
+# (HELIFLEX_WITH_FLIGHTGEAR=1 deploy/setup.sh installs it; .ci/run does). Serial: FlightGear
+# renders in software and takes both cores while it loads.
+heliflex_process_tests(visual_tests integration/flightgear_test.cpp)
+target_link_libraries(visual_tests PRIVATE heliflex_bridge_codec PkgConfig::HTTPLIB)
+gtest_discover_tests(visual_tests PROPERTIES LABELS visual TIMEOUT 280 RUN_SERIAL ON)
 
 # heliflex-view: live view and replay, the page read back from headless Chromium.
 heliflex_process_tests(view_tests integration/view_test.cpp)

@@ -73,6 +73,16 @@ struct Scenario {
   // the model has no undercarriage. -infinity (no ground) for the verification system, the
   // wind tunnel and a flight that starts at or below it (flight.altitude_m 0 over sea level).
   double ground_elevation_m = -std::numeric_limits<double>::infinity();
+  // flight.origin: where the run's flat earth lies on the WGS-84 ellipsoid, for the outputs
+  // that place the aircraft on the globe (heliflex-bridge). The default is San Francisco
+  // International (KSFO), FlightGear's default airport, whose scenery Debian's FlightGear data
+  // carries: its aerodrome reference point (FAA, 37-37-08.3 N, 122-22-29.6 W).
+  struct GeoOrigin {
+    double latitude_deg = 37.618972;
+    double longitude_deg = -122.374889;
+    double heading_deg = 0;  // true heading of the run's x axis
+    double elevation_m = 0;  // height above the ellipsoid of the run's z = 0 (its sea level)
+  } origin;
   // trim: {type: wind_tunnel, ...}: the rotor alone on a fixed hub in a uniform stream.
   struct WindTunnel {
     double advance_ratio = 0;       // mu = V cos(alpha_s) / (Omega R)

@@ -6,7 +6,10 @@
 #include <cmath>
 #include <numbers>
 
+#include "heliflex/bo105_system.hpp"
+#include "heliflex/control_schedule.hpp"
 #include "heliflex/errors.hpp"
+#include "heliflex/schema.hpp"
 #include "heliflex/yaml_fields.hpp"
 
 namespace heliflex {
@@ -141,6 +144,20 @@ PilotSample stick_positions(const ControlTravel& t, const ControlSample& trim,
     p.pedals = position_of(t.pedals, c.theta0tr, -1, 1);
   }
   return p;
+}
+
+ControlReference control_reference(const Scenario& s) {
+  ControlReference ref;
+  try {
+    const YamlFields top(s.root, s.file, scenario_schema());
+    ControlSchedule sched;
+    if (const auto c = top.optional_child("controls")) sched = parse_control_schedule(*c);
+    ref.trim = sched.trim;
+    ref.travel = load_control_travel(aircraft_file(s));
+  } catch (const std::exception& e) {
+    ref.problem = e.what();
+  }
+  return ref;
 }
 
 }  // namespace heliflex

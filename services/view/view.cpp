@@ -731,20 +731,6 @@ void parse_http_address(const std::string& text, std::string& host, int& port) {
   port = static_cast<int>(v);
 }
 
-ControlReference control_reference(const Scenario& s) {
-  ControlReference ref;
-  try {
-    const YamlFields top(s.root, s.file, scenario_schema());
-    ControlSchedule sched;
-    if (const auto c = top.optional_child("controls")) sched = parse_control_schedule(*c);
-    ref.trim = sched.trim;
-    ref.travel = load_control_travel(aircraft_file(s));
-  } catch (const std::exception& e) {
-    ref.problem = e.what();
-  }
-  return ref;
-}
-
 namespace {
 
 nlohmann::json blade_angles_deg(const ControlSample& c) {

@@ -13,6 +13,8 @@
 #   fastdds-never  heliflex-qos-reader (Fast DDS over UDP, reliable, KEEP_ALL, never takes)
 #   cyclone-never  heliflex-cyclone-reader (reliable, KEEP_ALL, never takes)
 #   view       heliflex-view (best effort, 30 frames a second) with a client on its /events
+#   bridge     heliflex-bridge sending FlightGear packets (60 a second) and DIS PDUs to loopback
+#              ports nobody listens on (what sending costs; the run's cost is its DDS reading)
 #   busy       no observer: one busy loop (`yes > /dev/null`, normal priority) beside the run,
 #              what any process that takes a core's worth of CPU costs it on this machine
 #
@@ -38,7 +40,7 @@ while [ $# -gt 0 ]; do
     *) echo "observer_bench.sh: unknown argument '$1' (see the header of $0)" >&2; exit 2 ;;
   esac
 done
-conditions="${HELIFLEX_OBSERVER_CONDITIONS:-none reliable reliable-hdf5 besteffort stopped killed fastdds-never cyclone cyclone-never view busy}"
+conditions="${HELIFLEX_OBSERVER_CONDITIONS:-none reliable reliable-hdf5 besteffort stopped killed fastdds-never cyclone cyclone-never view bridge busy}"
 if [ ! -x "$bin/heliflex-cyclone-reader" ]; then  # built only with Cyclone DDS installed
   conditions="$(for c in $conditions; do case "$c" in cyclone*) ;; *) printf '%s ' "$c" ;; esac; done)"
 fi
@@ -87,6 +89,7 @@ one_run() {  # one_run CONDITION OUT -> prints the CTR
     cyclone-never) CYCLONEDDS_URI="file://$work/cyclone.xml" "$bin/heliflex-cyclone-reader" "$d" reliable volatile 0 never $((duration + 10)) >"$out/cyclone.log" 2>&1 & obs=$! ;;
     view) "$bin/heliflex-view" --domain "$d" --http "127.0.0.1:$((18000 + d))" >"$out/view.log" 2>&1 & obs=$!
           (sleep 0.5; curl -s -N --max-time $((duration + 20)) "http://127.0.0.1:$((18000 + d))/events" >/dev/null) & pids+=($!) ;;
+    bridge) "$bin/heliflex-bridge" --domain "$d" --fg "127.0.0.1:$((19000 + d))@60" --dis "127.0.0.1:$((19300 + d))" >"$out/bridge.log" 2>&1 & obs=$! ;;
     busy) yes >/dev/null & obs=$! ;;
     fastdds-never) "$bin/heliflex-qos-reader" --domain "$d" --reliability reliable --history 0 --take false --listen-s $((duration + 10)) >"$out/qos.log" 2>&1 & obs=$! ;;
   esac
@@ -124,7 +127,7 @@ one_run() {  # one_run CONDITION OUT -> prints the CTR
   wait "$sup" || true
   [ -n "$sampler" ] && { wait "$sampler" 2>/dev/null || true; }
   for p in "${pids[@]}"; do
-    if [ "$p" = "$obs" ] || [ "$c" = view ]; then kill -CONT "$p" 2>/dev/null || true; kill -TERM "$p" 2>/dev/null || true; fi
+    if [ "$p" = "$obs" ] || [ "$c" = view ] || [ "$c" = bridge ]; then kill -CONT "$p" 2>/dev/null || true; kill -TERM "$p" 2>/dev/null || true; fi
     wait "$p" 2>/dev/null || true
   done
   pids=()

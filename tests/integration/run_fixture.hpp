@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <thread>
+#include <vector>
 
 #include "process.hpp"
 
@@ -44,6 +45,22 @@ inline std::size_t count_lines(const std::filesystem::path& p) {
   std::string line;
   while (std::getline(in, line)) ++n;
   return n;
+}
+
+// A recorded CSV's rows of numbers, the header line skipped.
+inline std::vector<std::vector<double>> csv_numbers(const std::filesystem::path& p) {
+  std::vector<std::vector<double>> rows;
+  std::ifstream in(p);
+  std::string line;
+  std::getline(in, line);
+  while (std::getline(in, line)) {
+    std::vector<double> v;
+    std::stringstream ss(line);
+    std::string cell;
+    while (std::getline(ss, cell, ',')) v.push_back(std::stod(cell));
+    rows.push_back(std::move(v));
+  }
+  return rows;
 }
 
 // Two-mass verification scenario with test deadlines.

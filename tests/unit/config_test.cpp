@@ -52,6 +52,31 @@ TEST(Scenario, NonNumberAndNonFiniteRefused) {
   EXPECT_NE(error_of(t).find("run.dt_s"), std::string::npos);
 }
 
+// flight.origin (heliflex-bridge): its defaults (KSFO), the values given, and a latitude
+// outside [-85, 85] or an unknown key refused naming them.
+TEST(Scenario, FlightOriginDefaultsValuesAndRange) {
+  const std::string bo105 =
+      "system: bo105\naircraft: bo105.yaml\nrun: {dt_s: 0.002, duration_s: 1}\n";
+  const Scenario d = parse_scenario(bo105, "t.yaml");
+  EXPECT_DOUBLE_EQ(d.origin.latitude_deg, 37.618972);
+  EXPECT_DOUBLE_EQ(d.origin.longitude_deg, -122.374889);
+  EXPECT_DOUBLE_EQ(d.origin.heading_deg, 0);
+  EXPECT_DOUBLE_EQ(d.origin.elevation_m, 0);
+  const Scenario o = parse_scenario(
+      bo105 +
+          "flight: {origin: {latitude_deg: 52.3, longitude_deg: 10.5, heading_deg: 90, "
+          "elevation_m: 88}}\n",
+      "t.yaml");
+  EXPECT_DOUBLE_EQ(o.origin.latitude_deg, 52.3);
+  EXPECT_DOUBLE_EQ(o.origin.longitude_deg, 10.5);
+  EXPECT_DOUBLE_EQ(o.origin.heading_deg, 90);
+  EXPECT_DOUBLE_EQ(o.origin.elevation_m, 88);
+  EXPECT_EQ(error_of(bo105 + "flight: {origin: {latitude_deg: 89}}\n"),
+            "t.yaml: flight.origin.latitude_deg: value 89 is out of range; allowed [-85, 85]");
+  EXPECT_NE(error_of(bo105 + "flight: {origin: {lat: 1}}\n").find("flight.origin.lat"),
+            std::string::npos);
+}
+
 TEST(Scenario, UnknownKeyAndChoiceListed) {
   std::string t = std::string(kGood) + "colour: red\n";
   EXPECT_NE(error_of(t).find("t.yaml: colour: unknown key"), std::string::npos);

@@ -85,7 +85,7 @@ TEST(Schema, EveryKeyIsReadByAParser) {
       "trim_evaluation_s: 60}\n"
       "fidelity: {inflow_states: custom, inflow_harmonics: 2, inflow_radial_power: 3, "
       "blade_load_stations: [0.5]}\n"
-      "flight: {air_density_kg_m3: 1.1}\n"
+      "flight: {air_density_kg_m3: 1.1, origin: {latitude_deg: 10}}\n"
       "controls: {source: replay, replay_file: x.csv}\n",
       "system: verification_two_mass\nrun: {dt_s: 0.01, duration_s: 0.1}\n"
       "verification: {mass1_kg: 1, mass2_kg: 1, stiffness_n_m: 1}\n"

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "heliflex/messages.hpp"
+#include "heliflex/scenario.hpp"
 
 namespace heliflex {
 
@@ -78,5 +79,16 @@ ControlSample blade_angles(const ControlTravel& travel, const ControlSample& tri
 // is shown where it is). A travel whose two ends are equal gives its centre.
 PilotSample stick_positions(const ControlTravel& travel, const ControlSample& trim,
                             const ControlSample& c);
+
+// The trim the controls fly about and the aircraft's control travel, from a scenario: the
+// scenario's controls.trim (a trimmed run replaces it by its TrimResult) and the `controls`
+// section of its aircraft file, looked up as every service does (aircraft_file). Without them
+// `problem` says why (an aircraft file this host lacks, or one without a controls section).
+struct ControlReference {
+  std::optional<ControlSample> trim;
+  std::optional<ControlTravel> travel;
+  std::string problem;
+};
+ControlReference control_reference(const Scenario& s);
 
 }  // namespace heliflex

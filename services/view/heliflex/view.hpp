@@ -41,17 +41,6 @@ struct ViewSamples {
   const ControlTravel* travel = nullptr;  // the aircraft's control travel (stick positions)
 };
 
-// The trim the controls fly about and the aircraft's control travel, from a scenario: the
-// scenario's controls.trim (a trimmed run replaces it by its TrimResult) and the `controls`
-// section of its aircraft file, looked up as every service does (aircraft_file). Without them
-// `problem` says why (an aircraft file this host lacks, or one without a controls section).
-struct ControlReference {
-  std::optional<ControlSample> trim;
-  std::optional<ControlTravel> travel;
-  std::string problem;
-};
-ControlReference control_reference(const Scenario& s);
-
 // One frame of the page: the values a flight display shows (airspeed, altitude, vertical speed,
 // heading, attitude and rates in display units), the blade angles with their trim, the stick
 // positions (the pilot's own, or those the blade angles correspond to through the travel) with
