@@ -84,6 +84,9 @@ struct RotorLoadsSample {
   double thrust = 0;    // N
   double torque = 0;    // N m
   double power = 0;     // W
+  // The blades' modal inertia about the CG in fus axes (RotorLoads.modal_inertia): upper triangle
+  // of the 6x6, row by row; kg, kg m, kg m^2.
+  std::array<double, 21> modal_inertia{};
   bool operator==(const RotorLoadsSample&) const = default;
   template <class V, class S>  // the one field list (message_fields.hpp)
   static void fields(V& v, S& s) {
@@ -96,6 +99,11 @@ struct RotorLoadsSample {
     v("thrust", s.thrust, Columns{"thrust", "N"});
     v("torque", s.torque, Columns{"torque", "Nm"});
     v("power", s.power, Columns{"power", "W"});
+    v("modal_inertia", s.modal_inertia,
+      Columns{"J11,J12,J13,J14,J15,J16,J22,J23,J24,J25,J26,J33,J34,J35,J36,J44,J45,J46,J55,J56,"
+              "J66",
+              "kg,kg,kg,kgm,kgm,kgm,kg,kg,kgm,kgm,kgm,kg,kgm,kgm,kgm,kgm2,kgm2,kgm2,kgm2,kgm2,"
+              "kgm2"});
   }
 };
 

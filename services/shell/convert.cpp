@@ -80,6 +80,7 @@ void to_idl(const RotorLoadsSample& l, const std::string& run_id, heliflex::Roto
   m.thrust(l.thrust);
   m.torque(l.torque);
   m.power(l.power);
+  m.modal_inertia(l.modal_inertia);
 }
 void from_idl(const heliflex::RotorLoads& m, RotorLoadsSample& l) {
   l.step = m.step();
@@ -91,6 +92,7 @@ void from_idl(const heliflex::RotorLoads& m, RotorLoadsSample& l) {
   l.thrust = m.thrust();
   l.torque = m.torque();
   l.power = m.power();
+  l.modal_inertia = m.modal_inertia();
 }
 
 void to_idl(const RotorStateSample& s, const std::string& run_id, heliflex::RotorState& m) {

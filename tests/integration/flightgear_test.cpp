@@ -110,7 +110,7 @@ TEST_F(FlightGear, FollowsTheBridgeAndMatchesTheRecording) {
       "s.yaml",
       "system: bo105\naircraft: bo105.yaml\n"
       "flight: {speed_kt: 60, altitude_m: 300, origin: {heading_deg: 280}}\n"
-      "fidelity: {modes_per_dof: 3, elements: 12, hub_accelerations: false}\n"
+      "fidelity: {modes_per_dof: 3, elements: 12}\n"
       "trim: {type: free_flight}\nrun: {dt_s: 0.002, duration_s: 8, pacing: real_time}\n"
       "controls:\n  scas: true\n  inputs:\n"
       "    - {control: theta1c, shape: doublet, start_s: 0.5, width_s: 1.5, amplitude_deg: 3}\n");
@@ -150,17 +150,19 @@ TEST_F(FlightGear, FollowsTheBridgeAndMatchesTheRecording) {
     }
   }
   ASSERT_GT(rows.size(), 3000u);
-  // FlightGear keeps its latitude and longitude in degrees as 32-bit floats (measured: a packet
-  // at 37.5 N 122.25 W comes back 0.22 m south and 0.62 m east, one at 0 N 0 E exactly): the
-  // tolerance is 0.5 m plus that float's spacing at the place, in metres.
+  // FlightGear keeps the geodetic position as 32-bit floats of radians (measured by hand-made
+  // packets: one at 37.5 N 122.25 W comes back 0.22 m south and 0.62 m east, one at 60 N 10 E
+  // 0.33 m south, one at 0 N 0 E exactly; 37.5 and 122.25 are exact in a float of degrees, not
+  // of radians). The tolerance is 0.5 m plus that float's spacing at the place, in metres (0.38 m
+  // north and 1.20 m east at KSFO).
   const auto tolerance_m = [](const Seen& s) {
-    const auto ulp = [](double deg) {
-      const float f = static_cast<float>(deg);
-      return std::nextafter(std::abs(f), std::numeric_limits<float>::infinity()) - std::abs(f);
+    const auto ulp = [](double rad) {
+      const float f = std::abs(static_cast<float>(rad));
+      return static_cast<double>(std::nextafter(f, std::numeric_limits<float>::infinity()) - f);
     };
-    const double lat = s.lat * kDeg;
-    return 0.5 + std::hypot(ulp(s.lat) * kDeg * geo::meridian_radius(lat),
-                            ulp(s.lon) * kDeg * geo::prime_vertical_radius(lat) * std::cos(lat));
+    const double lat = s.lat * kDeg, lon = s.lon * kDeg;
+    return 0.5 + std::hypot(ulp(lat) * geo::meridian_radius(lat),
+                            ulp(lon) * geo::prime_vertical_radius(lat) * std::cos(lat));
   };
   // The recorded state a reading shows: among those within the position tolerance, the one whose
   // attitude is nearest; its attitude must be within 0.2 deg. None: FlightGear not yet driven.

@@ -52,7 +52,10 @@ TEST(MessageFields, CsvColumnsAreTheRecordingFormat) {
             "w_dot[m/s2],p_dot[rad/s2],q_dot[rad/s2],r_dot[rad/s2]");
   EXPECT_EQ(csv_header<RotorLoadsSample>(),
             "step,t[s],Fx_fus[N],Fy_fus[N],Fz_fus[N],Mx_fus[Nm],My_fus[Nm],Mz_fus[Nm],Fx_O[N],"
-            "Fy_O[N],Fz_O[N],Mx_O[Nm],My_O[Nm],Mz_O[Nm],thrust[N],torque[Nm],power[W]");
+            "Fy_O[N],Fz_O[N],Mx_O[Nm],My_O[Nm],Mz_O[Nm],thrust[N],torque[Nm],power[W],J11[kg],"
+            "J12[kg],J13[kg],J14[kgm],J15[kgm],J16[kgm],J22[kg],J23[kg],J24[kgm],J25[kgm],"
+            "J26[kgm],J33[kg],J34[kgm],J35[kgm],J36[kgm],J44[kgm2],J45[kgm2],J46[kgm2],"
+            "J55[kgm2],J56[kgm2],J66[kgm2]");
   EXPECT_EQ(column_count<AirframeSample>(), 24u);
   EXPECT_EQ(csv_header(sized_rotor_state()),
             "step,t[s],azimuth[rad],omega[rad/s],beta0[rad],beta1c[rad],beta1s[rad],zeta0[rad],"

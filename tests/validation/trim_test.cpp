@@ -423,6 +423,48 @@ TEST(TrimBo105, HubAccelerationsAddNoTwoStepOscillation) {
   EXPECT_GT(without, 0.0);
 }
 
+// The blades' modal inertia taken implicitly (RotorLoads.modal_inertia; services/rotor/README.md,
+// "Coupling with the airframe"): the live fidelity (3 modes, uniform inflow) with the blade
+// file's structural damping, trimmed at 80 kt and flown 24 s with the SCAS and no input, keeps
+// still. Taken explicitly (the loads' instantaneous dependence on the airframe's accelerations
+// through the modal accelerations fed back one step late) this flight grew a 12 Hz roll
+// oscillation from about 8 s to a limit cycle of +-1.3 rad/s (measured 2026-12-22; dt 1 ms
+// nearly neutral; 5 % modal damping on every mode hid it). Criterion: a trimmed aircraft holds
+// its rates at the trim's (|p| under 0.02 rad/s) and they do not grow (the last 4 s no larger
+// than 4-8 s). Regression of our own behaviour, not a published reference.
+TEST(TrimBo105, HubAccelerationsCoupledWithoutAGrowingOscillation) {
+  const Scenario s = parse_scenario(
+      "system: bo105\naircraft: bo105.yaml\nflight: {speed_kt: 80, altitude_m: 500}\n"
+      "fidelity: {modes_per_dof: 3, elements: 20, inflow_states: uniform}\n"
+      "run: {dt_s: 0.002, duration_s: 24}\ntrim: {type: free_flight}\ncontrols: {scas: true}\n",
+      "live80.yaml");
+  const TrimSolution t = trim_free_flight(s);
+  ASSERT_TRUE(t.converged);
+  const Scenario flight = flight_from(s, t);
+  const std::string dir =
+      (std::filesystem::temp_directory_path() / "heliflex-modal-inertia").string();
+  {
+    Recorder rec(dir);
+    fly_from_trim(s, flight, t, &rec);
+  }
+  double early = 0, late = 0;
+  for (const auto& v : csv_rows(dir + "/airframe_state.csv")) {
+    if (v[1] >= 4 && v[1] < 8) early = std::max(early, std::abs(v[8]));
+    if (v[1] >= 20) late = std::max(late, std::abs(v[8]));
+  }
+  const auto loads = csv_rows(dir + "/rotor_loads.csv");
+  ASSERT_FALSE(loads.empty());
+  const auto& j = loads.back();  // J11 is column 17; J44 32, J55 35, J66 37
+  std::printf(
+      "max |p|: %.4f rad/s at 4-8 s, %.4f at 20-24 s; modal inertia J11 %.1f kg, J33 "
+      "%.1f kg, J44 %.0f, J55 %.0f, J66 %.0f kg m^2\n",
+      early, late, j[17], j[28], j[32], j[35], j[37]);
+  std::filesystem::remove_all(dir);
+  EXPECT_LT(late, 0.02);
+  EXPECT_LE(late, early + 1e-3);
+  EXPECT_GT(j[32], 0.0);  // the roll block: the flap modes' participation
+}
+
 }  // namespace
 }  // namespace heliflex
 

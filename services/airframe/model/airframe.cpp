@@ -162,10 +162,24 @@ AirframeDerivative airframe_derivative(const AirframeParams& p, const AirframeSt
   const Vec3& v = s.velocity;
   const Vec3& w = s.rates;
   // Translational equations in rotating fus axes: m (v_dot + w x v) = F.
-  d.velocity_dot = L.force / p.mass_kg - w.cross(v);
-  // Euler's equations with the full inertia tensor: I w_dot + w x (I w) = M.
+  // Newton's and Euler's equations with the full inertia tensor: m (v_dot + w x v) = F,
+  // I w_dot + w x (I w) = M; with the rotor's modal inertia J (AirframeInputs) the two together,
+  // (diag(m, I) - J) [v_dot; w_dot] = [F - m w x v; M - w x (I w)] (the rotor took J out of
+  // its loads at the rates of the components, RotorLoads.modal_inertia).
   const Eigen::Matrix3d I = p.inertia();
-  d.rates_dot = I.ldlt().solve(L.moment - w.cross(I * w));
+  if (in.rotor_modal_inertia.isZero(0.0)) {
+    d.velocity_dot = L.force / p.mass_kg - w.cross(v);
+    d.rates_dot = I.ldlt().solve(L.moment - w.cross(I * w));
+  } else {
+    Eigen::Matrix<double, 6, 6> M = -in.rotor_modal_inertia;
+    M.block<3, 3>(0, 0).diagonal().array() += p.mass_kg;
+    M.block<3, 3>(3, 3) += I;
+    Eigen::Matrix<double, 6, 1> rhs;
+    rhs << L.force - p.mass_kg * w.cross(v), L.moment - w.cross(I * w);
+    const Eigen::Matrix<double, 6, 1> acc = M.ldlt().solve(rhs);
+    d.velocity_dot = acc.head<3>();
+    d.rates_dot = acc.tail<3>();
+  }
   // Attitude: q_dot = 1/2 q (0, w) for q rotating fus -> earth.
   const Eigen::Quaterniond wq(0, w.x(), w.y(), w.z());
   const Eigen::Quaterniond qd = s.attitude * wq;

@@ -8,6 +8,10 @@ AirframeInputs inputs_from(const heliflex::ControlSample& c, const heliflex::Rot
   in.rotor_force = to_vec3(l.force_fus);
   in.rotor_moment = to_vec3(l.moment_fus);
   in.tail_collective = c.theta0tr;
+  std::size_t n = 0;
+  for (int i = 0; i < 6; ++i)
+    for (int j = i; j < 6; ++j)
+      in.rotor_modal_inertia(i, j) = in.rotor_modal_inertia(j, i) = l.modal_inertia[n++];
   return in;
 }
 

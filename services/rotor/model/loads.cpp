@@ -64,6 +64,17 @@ FuselageRotorLoads rotor_loads_on_fuselage(const Mat3& G, const Vec3& force_o, c
   return f;
 }
 
+Mat6 cg_to_hub_acceleration(const Mat3& gamma, double h_r, double x_cg) {
+  const Vec3 r(-x_cg, 0.0, -h_r);  // the hub from the CG, fus axes
+  Mat3 rx;
+  rx << 0, -r.z(), r.y(), r.z(), 0, -r.x(), -r.y(), r.x(), 0;
+  Mat6 t = Mat6::Zero();
+  t.block<3, 3>(0, 0) = gamma;
+  t.block<3, 3>(0, 3) = -gamma * rx;
+  t.block<3, 3>(3, 3) = gamma;
+  return t;
+}
+
 StationMoments station_moments(const std::vector<ElementLoadSample>& el, const Mat3& A,
                                const Vec3& station_o, double station_r_m) {
   Vec3 m = Vec3::Zero();

@@ -139,6 +139,25 @@ void RotorRole::step(const heliflex::ControlSample& c, const heliflex::AirframeS
         rigid_rotor_reaction(rigid_, in.hub.acceleration_o, in.hub.rates_o, in.hub.rates_dot_o);
     on_fuselage.force_o -= rigid.force_o;
     on_fuselage.moment_o -= rigid.moment_o;
+    // The blades' modal inertia, taken implicitly by the airframe (its mass matrix less J): the
+    // loads on the fuselage leave out J times the accelerations they were computed with, which
+    // the airframe's solve puts back at its own (services/rotor/README.md, "Coupling").
+    const Mat6 T = cg_to_hub_acceleration(gamma_, inst_.hub_height, inst_.cg_ahead);
+    const Mat6 J = rotor_.modal_inertia();
+    // Only the rates of the body-axis components (u_dot .. r_dot): the w x v part of the CG's
+    // acceleration is a function of the state, and a held march (the trim, the derivatives,
+    // with u_dot .. r_dot zero) leaves the loads as they are.
+    Eigen::Matrix<double, 6, 1> rates_of_components;
+    rates_of_components << to_vec3(a.velocity_dot), to_vec3(a.rates_dot);
+    const Eigen::Matrix<double, 6, 1> implicit = J * (T * rates_of_components);
+    on_fuselage.force_o -= implicit.head<3>();
+    on_fuselage.moment_o -= implicit.tail<3>();
+    const Mat6 J_cg = T.transpose() * J * T;
+    std::size_t n = 0;
+    for (int i = 0; i < 6; ++i)
+      for (int j = i; j < 6; ++j) out.loads.modal_inertia[n++] = 0.5 * (J_cg(i, j) + J_cg(j, i));
+  } else {
+    out.loads.modal_inertia.fill(0.0);
   }
   const FuselageRotorLoads f = rotor_loads_on_fuselage(
       gamma_, on_fuselage.force_o, on_fuselage.moment_o, inst_.hub_height, inst_.cg_ahead);

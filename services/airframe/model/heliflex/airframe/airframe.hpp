@@ -102,6 +102,13 @@ struct AirframeInputs {
   Vec3 rotor_force = Vec3::Zero();   // N, main rotor on the fuselage, fus axes (Eq. 56)
   Vec3 rotor_moment = Vec3::Zero();  // N m, about the CG, fus axes (Eq. 57)
   double tail_collective = 0;        // rad
+  // The blades' modal inertia about the CG, fus axes, in (u_dot v_dot w_dot, p_dot q_dot r_dot)
+  // (RotorLoads.modal_inertia): the part of the rotor's mass that reacts to the airframe's
+  // accelerations through the blade modes at once. The airframe solves with its mass matrix less
+  // this, and the rotor loads above leave out its product with the accelerations they were
+  // computed with: the coupling through it is implicit (services/rotor/README.md, "Coupling").
+  // Zero (the trim, hub_accelerations off): the mass and inertia alone.
+  Eigen::Matrix<double, 6, 6> rotor_modal_inertia = Eigen::Matrix<double, 6, 6>::Zero();
 };
 
 // Loads of each component, fus axes, moments about the CG.

@@ -167,6 +167,17 @@ class ElasticRotor {
     advance(state_.predicted_acceleration, state_.predicted_rates_dot);
   }
   bool advance_pending() const { return state_.pending; }
+  // With deferred_advance, after step(): the blades' modal inertia J, the loads' instantaneous
+  // linear dependence on the hub's acceleration and angular acceleration (O frame, moments about
+  // the hub centre) through the modal accelerations. The forcing's D'Alembert part is G times
+  // those accelerations (G the forcing gradient), the modes have unit modal mass, and by
+  // reciprocity the hub load of modal accelerations q'' is G^T q'': J = sum over the blades of
+  // G^T G (symmetric, positive semi-definite).
+  Mat6 modal_inertia() const {
+    Mat6 j = Mat6::Zero();
+    for (const auto& g : state_.forcing_gradient) j.noalias() += g.transpose().lazyProduct(g);
+    return j;
+  }
   const ModalResult& modes() const { return modes_; }
   const std::vector<double>& element_radii() const { return r_; }       // m
   const std::vector<double>& element_widths() const { return width_; }  // m

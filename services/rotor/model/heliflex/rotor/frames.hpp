@@ -11,6 +11,7 @@ namespace heliflex::rotor {
 
 using Mat3 = Eigen::Matrix3d;
 using Vec3 = Eigen::Vector3d;
+using Mat6 = Eigen::Matrix<double, 6, 6>;
 
 // An angle by its cosine and sine (the step loop gets the flap and lag angles' from the
 // deflection exactly, without trigonometry: cos(asin(w / L)) = sqrt(L^2 - w^2) / L).

@@ -69,6 +69,13 @@ struct FuselageRotorLoads {
 FuselageRotorLoads rotor_loads_on_fuselage(const Mat3& gamma, const Vec3& force_o,
                                            const Vec3& moment_o, double h_r, double x_cg);
 
+// The hub's acceleration and angular acceleration (O frame) from the CG's acceleration and the
+// angular acceleration (fus axes), their linear part: [a_hub; alpha]_O = T [a_cg; alpha]_fus with
+// T = [G, -G [r_hub]x; 0, G] (the centripetal w x (w x r_hub) is not linear in them). Its
+// transpose takes hub loads (O, moment about the hub centre) to loads about the CG in fus axes,
+// as Eqs. 56-57, and a 6x6 inertia J about the hub to T^T J T about the CG.
+Mat6 cg_to_hub_acceleration(const Mat3& gamma, double h_r, double x_cg);
+
 // Structural loads at radius r_s (m): the moment of all loads outboard of r_s about the point
 // of the (deformed) elastic axis at r_s, in the blade frame A_i, in the conventions of Eq. 54:
 // flap = +tip up bending (-y_A component), lag = +tip back bending (-z_A), torsion = +nose up
