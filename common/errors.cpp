@@ -11,4 +11,11 @@ EnvelopeError ground_contact(double position_z, double ground_elevation_m, long 
                   kEnvelopePrefix, t, k, -position_z, ground_elevation_m));
 }
 
+EnvelopeError rotor_left_validity(const std::string& what, long long k, double t) {
+  return EnvelopeError(
+      fmt::format("{}the rotor left the model's validity at t = {:.3f} s (step "
+                  "{}): {}",
+                  kEnvelopePrefix, t, k, what));
+}
+
 }  // namespace heliflex

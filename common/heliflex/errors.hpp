@@ -49,6 +49,9 @@ inline bool on_ground(double position_z, double ground_elevation_m) {
 }
 // The event of a sample of step k at time t on the ground, to throw.
 EnvelopeError ground_contact(double position_z, double ground_elevation_m, long long k, double t);
+// The event of a rotor state of step k at time t outside the model's validity (`what`, from
+// RotorModel::validity_problem), to throw.
+EnvelopeError rotor_left_validity(const std::string& what, long long k, double t);
 
 // Documented process exit codes (deploy/README.md "Exit codes").
 namespace exit_code {
@@ -57,7 +60,8 @@ inline constexpr int kInternal = 1;   // unexpected failure (bug, I/O error), or
 inline constexpr int kConfig = 2;     // bad command line or configuration
 inline constexpr int kPeerFault = 3;  // a peer died, hung, was missing or duplicated; deadline
 inline constexpr int kAborted = 4;    // the supervisor aborted the run
-inline constexpr int kEnvelope = 5;   // the flight ended outside the model: ground contact
+inline constexpr int kEnvelope = 5;   // the flight ended outside the model: ground contact, or
+                                      // the rotor past the blade model's validity
 inline constexpr int kSignal = 130;   // stopped by SIGINT/SIGTERM/SIGHUP
 }  // namespace exit_code
 

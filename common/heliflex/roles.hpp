@@ -54,6 +54,9 @@ class RotorModel {
   // A rotor carried over from a trim keeps its own clock (its azimuth): the run's t = 0 is
   // its internal time `offset_s`.
   virtual void set_time_offset(double /*offset_s*/) {}
+  // "" while the last step's rotor state is inside the model's validity; else what left it (the
+  // quantity, its value and the limit), and the run ends with rotor_left_validity (errors.hpp).
+  virtual std::string validity_problem() const { return {}; }
   virtual void save_state(StateWriter& w) const = 0;
   virtual void load_state(StateReader& r) = 0;
 };

@@ -47,6 +47,10 @@ HarnessResult run_in_process(const Scenario& s, Recorder* rec, ControlsModel& co
     const ControlSample c = controls->inputs(k, t);
     rotor->step(c, af, k, t, s.dt_s, out);
     if (!all_finite(out.loads)) diverged(rec, k, t, "the rotor's loads are");
+    if (const std::string p = rotor->validity_problem(); !p.empty()) {
+      if (rec) rec->flush();  // recorded up to the step before
+      throw rotor_left_validity(p, k, t);
+    }
     af = airframe->step(c, out.loads, k, t, s.dt_s);
     if (!all_finite(af)) diverged(rec, k, t, "the airframe's state is");
     res.step_wall_us.push_back(

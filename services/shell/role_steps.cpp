@@ -148,6 +148,8 @@ bool RoleLoop::compute() {
       publish_state_before(k);
       rotor_->step(*c, *a, k, t, dt, rotor_out_);
       if (!all_finite(rotor_out_.loads)) throw DivergedError(k, t, "the rotor's loads are");
+      if (const std::string p = rotor_->validity_problem(); !p.empty())
+        throw rotor_left_validity(p, k, t);
       loads_out_->write(rotor_out_.loads, run_id_);  // the critical path: publish loads first
       to_idl(rotor_out_.state, run_id_, rotor_state_msg_out_);
       rotor_state_w_->write(rotor_state_msg_out_);

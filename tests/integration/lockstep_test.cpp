@@ -299,6 +299,37 @@ TEST_F(Lockstep, GroundContactEndsTheFlightNamedInProcessAndDistributed) {
   EXPECT_EQ(read_file(dir_ / "run" / "airframe_state.csv"), af);
 }
 
+// A rotor past the blade model's validity (RotorRole::kTipDeflectionLimit) ends the flight named,
+// the same in process and distributed: heliflex-sim and the supervisor exit 5, the rotor
+// service too, with the same reason, and the recordings are the same.
+TEST_F(Lockstep, RotorOutsideTheModelEndsTheFlightNamedInProcessAndDistributed) {
+  init(133);
+  const auto sc = write_scenario(
+      "collective.yaml",
+      "system: bo105\naircraft: bo105.yaml\nflight: {speed_kt: 80, altitude_m: 500}\n"
+      "fidelity: {modes_per_dof: 3, elements: 20}\nrun: {dt_s: 0.002, duration_s: 3}\n"
+      "controls:\n  trim: {theta0_deg: 20, theta1s_deg: -1.2, theta1c_deg: 0.8, theta0tr_deg: 3}\n"
+      "  inputs: [{control: theta0, shape: step, start_s: 0.2, amplitude_deg: 10}]\n");
+  Process sim(bin("heliflex-sim"), {"--scenario", sc.string(), "--out", (dir_ / "sim").string()},
+              (dir_ / "sim.log").string());
+  ASSERT_TRUE(sim.wait_for(kProcessDeadline));
+  EXPECT_EQ(*sim.exit_code(), 5);
+  const auto in_process = report(dir_ / "sim");
+  const std::string why = in_process["error"]["reason"];
+  EXPECT_EQ(why.rfind("flight ended: the rotor left the model's validity at t = ", 0), 0u) << why;
+  FullRun r = start_all(sc, dir_ / "run");
+  ASSERT_TRUE(r.supervisor->wait_for(kProcessDeadline));
+  EXPECT_EQ(*r.supervisor->exit_code(), 5);
+  const auto distributed = report(dir_ / "run");
+  EXPECT_EQ(distributed["error"]["service"], "rotor");
+  EXPECT_EQ(std::string(distributed["error"]["reason"]), why);
+  for (auto* p : {r.rotor.get(), r.airframe.get(), r.controls.get()})
+    EXPECT_TRUE(p->wait_for(kProcessDeadline));
+  EXPECT_EQ(*r.rotor->exit_code(), 5);
+  EXPECT_EQ(read_file(dir_ / "run" / "airframe_state.csv"),
+            read_file(dir_ / "sim" / "airframe_state.csv"));
+}
+
 // --record TOPIC=every:N: the monitor and heliflex-sim keep the same rows (steps k with
 // k % N == 0, every blade of a kept step), byte for byte; a bad spec exits 2 naming --record.
 TEST_F(Lockstep, RecordingRatesAreTheSameInProcessAndDistributed) {

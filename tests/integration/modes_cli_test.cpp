@@ -33,7 +33,7 @@ TEST_F(ModesCli, EveryProgramSaysItsBuild) {
   for (const char* p :
        {"heliflex-rotor", "heliflex-airframe", "heliflex-controls", "heliflex-supervisor",
         "heliflex-monitor", "heliflex-sim", "heliflex-report", "heliflex-modes", "heliflex-section",
-        "heliflex-stick", "heliflex-view"}) {
+        "heliflex-stick", "heliflex-view", "heliflex-bridge"}) {
     const std::string out = std::string(p) + ".version";
     Process proc(bin(p), {"--version"}, (dir_ / out).string());
     ASSERT_TRUE(proc.wait_for(30)) << p;

@@ -1,4 +1,5 @@
-// A flight that leaves what the model can fly ends with a named event: the aircraft coming down
+// A flight that leaves what the model can fly ends with a named event: a rotor state past the
+// blade model's validity (RotorRole::kTipDeflectionLimit); the aircraft coming down
 // to the scenario's ground (flight.ground_elevation_m) ends the in-process run with
 // EnvelopeError at that step, the recording kept with the contact step; a flight that starts at
 // or below the ground, or the two-mass system, has no ground.
@@ -84,6 +85,45 @@ TEST(GroundContact, NoGroundUnderAFlightThatStartsAtOrBelowIt) {
   const Scenario two_mass =
       load_scenario_file(std::string(HELIFLEX_SOURCE_DIR) + "/deploy/scenarios/two-mass.yaml");
   EXPECT_EQ(two_mass.ground_elevation_m, -std::numeric_limits<double>::infinity());
+}
+
+// A rotor driven past the blade model's validity ends with that event, named, before its loads
+// become NaN: the Bo 105 at 80 kt, untrimmed, collective 20 deg and a step to 30 deg at 0.2 s.
+// Without the check this run diverged at step 1013 (2.026 s, "the rotor's loads are not
+// finite"), the flapping past 48 deg. The recording ends with the airframe state the rotor
+// stepped on.
+TEST(RotorValidity, HugeCollectiveEndsWithTheRotorOutsideTheModel) {
+  const Scenario s = parse_scenario(
+      "system: bo105\naircraft: bo105.yaml\nflight: {speed_kt: 80, altitude_m: 500}\n"
+      "fidelity: {modes_per_dof: 3, elements: 20}\nrun: {dt_s: 0.002, duration_s: 3}\n"
+      "controls:\n  trim: {theta0_deg: 20, theta1s_deg: -1.2, theta1c_deg: 0.8, theta0tr_deg: 3}\n"
+      "  inputs: [{control: theta0, shape: step, start_s: 0.2, amplitude_deg: 10}]\n",
+      "collective.yaml");
+  const auto dir = std::filesystem::temp_directory_path() / "heliflex-rotor-validity-test";
+  std::filesystem::remove_all(dir);
+  std::string what;
+  {
+    Recorder rec(dir.string());
+    try {
+      run_in_process(s, &rec);
+    } catch (const EnvelopeError& e) {
+      what = e.what();
+    }
+  }
+  std::printf("%s\n", what.c_str());
+  ASSERT_EQ(
+      what.rfind(std::string(kEnvelopePrefix) + "the rotor left the model's validity at t = ", 0),
+      0u)
+      << what;
+  EXPECT_NE(what.find("tip flap deflection"), std::string::npos) << what;
+  EXPECT_NE(what.find("past 25 % of its length (1.135 m)"), std::string::npos) << what;
+  const auto rows = airframe_rows(dir);
+  ASSERT_GE(rows.size(), 2u);
+  const long long k_last = rows.back().first;
+  // The rotor's step k ran on airframe state k, the last recorded.
+  EXPECT_NE(what.find("(step " + std::to_string(k_last) + ")"), std::string::npos) << what;
+  EXPECT_LT(k_last, 1013);
+  std::filesystem::remove_all(dir);
 }
 
 }  // namespace

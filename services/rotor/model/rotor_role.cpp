@@ -1,5 +1,7 @@
 #include "heliflex/rotor/rotor_role.hpp"
 
+#include <fmt/format.h>
+
 #include <filesystem>
 #include <numbers>
 #include <stdexcept>
@@ -118,6 +120,18 @@ void RotorRole::step(const heliflex::ControlSample& c, const heliflex::AirframeS
     out.state.modal_states[static_cast<std::size_t>(i)] = q(i);
   Aerodynamics& aero = unsteady_ ? static_cast<Aerodynamics&>(*unsteady_) : aero_;
   rotor_.step(t + time_offset_, in, aero, out_);
+  out_of_validity_blade_ = -1;
+  const double tip_limit = kTipDeflectionLimit * rotor_.blade().length_m();
+  for (std::size_t b = 0; b < out_.tip_flap_m.size() && out_of_validity_blade_ < 0; ++b)
+    for (const bool lag : {false, true}) {
+      const double w = lag ? out_.tip_lag_m[b] : out_.tip_flap_m[b];
+      if (std::abs(w) > tip_limit) {  // a NaN is not: the loads' check names a divergence
+        out_of_validity_blade_ = static_cast<int>(b);
+        out_of_validity_lag_ = lag;
+        out_of_validity_m_ = w;
+        break;
+      }
+    }
   const AeroPower split = aero.take_power();
   out.power_split.induced = split.induced;
   out.power_split.profile = split.profile;
@@ -207,6 +221,15 @@ RotorRole::State RotorRole::state() const {
   if (curvature_) s.wake_curvature.push_back(curvature_->state());
   s.time_offset = time_offset_;
   return s;
+}
+
+std::string RotorRole::validity_problem() const {
+  if (out_of_validity_blade_ < 0) return {};
+  return fmt::format(
+      "blade {}'s tip {} deflection {:.3f} m is past {:.0f} % of its length ({:.3f} m), the "
+      "edge of the blade model's validity",
+      out_of_validity_blade_ + 1, out_of_validity_lag_ ? "lag" : "flap", out_of_validity_m_,
+      100 * kTipDeflectionLimit, kTipDeflectionLimit * rotor_.blade().length_m());
 }
 
 void RotorRole::set_state(const State& s) {

@@ -71,6 +71,9 @@ class RotorRole final : public heliflex::RotorModel {
   void step(const heliflex::ControlSample& c, const heliflex::AirframeSample& a, std::int64_t k,
             double t, double dt, heliflex::RotorOutput& out) override;
   heliflex::RotorOutput make_output() const override;
+  // The blade-tip deflection limit (kTipDeflectionLimit of the blade's length): the first blade
+  // past it in the last step, named with its value.
+  std::string validity_problem() const override;
   // The flight starts (after a trim): a step still pending from the held march ends with the
   // held motion it was computed with, not with the flight's first airframe sample, whose
   // accelerations belong to no step of the trim.
@@ -106,7 +109,19 @@ class RotorRole final : public heliflex::RotorModel {
   void save_state(StateWriter& w) const override { w("rotor", state()); }
   void load_state(StateReader& r) override;
 
+ public:
+  // ASSUMED edge of the model's validity: a blade-tip flap or lag deflection of 25 % of the
+  // blade's length R - eR (a tip equivalent angle of 14.5 deg). The modal analysis is linear
+  // (small deflections, Eqs. 1-9) and the kinematics turn a deflection w into a rotation
+  // asin(w / (r - eR)) (Eqs. 21-24), defined only below r - eR. The trimmed Bo 105 at 80 kt
+  // deflects its tips about 0.2 m in flap (5 %); the Bo 105 blade is 4.54 m long, the limit 1.135 m.
+  static constexpr double kTipDeflectionLimit = 0.25;
+
  private:
+  // The last step's first blade past the tip-deflection limit (blade -1: none).
+  int out_of_validity_blade_ = -1;
+  bool out_of_validity_lag_ = false;
+  double out_of_validity_m_ = 0;
   RotorInstallation inst_;
   RotorFidelity fid_;
   Mat3 gamma_;
