@@ -244,6 +244,9 @@ else()
 endif()
 endif()
 
+# The process tests below need the test helpers above (HELIFLEX_BUILD_TESTS): a build of the
+# benchmarks or fuzzers alone configures without them.
+if(HELIFLEX_BUILD_TESTS)
 # heliflex-bridge beside a real-time run: FlightGear packets and DIS PDUs received on loopback,
 # decoded by the test, by tshark (Debian) and by the Open-DIS project's JavaScript decoder (npm
 # open-dis, fetched at build time by npm ci as the view's plotting library is; nothing of it is
@@ -281,3 +284,4 @@ gtest_discover_tests(visual_tests PROPERTIES LABELS visual TIMEOUT 280 RUN_SERIA
 heliflex_process_tests(view_tests integration/view_test.cpp)
 target_link_libraries(view_tests PRIVATE PkgConfig::HTTPLIB)
 gtest_discover_tests(view_tests PROPERTIES LABELS integration TIMEOUT 120)
+endif()

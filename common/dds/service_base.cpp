@@ -42,6 +42,26 @@ void add_observer_name_option(CLI::App& app, std::string& name) {
       ->capture_default_str();
 }
 
+DdsOptions observer_dds(DdsOptions o) {
+  o.lease_s = 2.0;
+  return o;
+}
+
+void parse_host_port(const std::string& text, const std::string& option, const std::string& quoted,
+                     const std::string& expected, std::string& host, int& port) {
+  const auto bad = [&](const std::string& why) {
+    return ConfigError("(command line)", option, "'" + quoted + "': " + why);
+  };
+  const auto colon = text.rfind(':');
+  if (colon == std::string::npos || colon == 0) throw bad(expected);
+  host = text.substr(0, colon);
+  const std::string p = text.substr(colon + 1);
+  char* end = nullptr;
+  const long v = std::strtol(p.c_str(), &end, 10);
+  if (p.empty() || *end != '\0' || v < 1 || v > 65535) throw bad("the port must be 1 to 65535");
+  port = static_cast<int>(v);
+}
+
 std::string default_observer_name(const std::string& prefix) {
   char host[65] = {0};
   gethostname(host, sizeof(host) - 1);

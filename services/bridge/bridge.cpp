@@ -91,7 +91,7 @@ class Bridge {
  public:
   Bridge(const CommonCli& cli, const BridgeOptions& o)
       : o_(o),
-        node_(observer_options(cli.dds), "heliflex-bridge"),
+        node_(observer_dds(cli.dds), "heliflex-bridge"),
         status_(node_, kObserverService, o.name),
         config_r_(node_, topic::kRunConfig, QosClass::kState),
         airframe_r_(node_, topic::kAirframeState, QosClass::kData, true, 1.0 / o.read_rate_hz),
@@ -130,10 +130,6 @@ class Bridge {
   }
 
  private:
-  static DdsOptions observer_options(DdsOptions d) {
-    d.lease_s = 2.0;  // as a monitor: the writers drop a stopped bridge after 2 s
-    return d;
-  }
   static std::string fmt_rate(double hz) {
     char b[32];
     std::snprintf(b, sizeof b, "%g Hz", hz);
@@ -271,16 +267,10 @@ UdpTarget parse_udp_target(const std::string& text, const std::string& option, d
       throw bad("the rate after '@' must be 1 to 240 (packets a second)");
     t.rate_hz = hz;
   }
-  const auto colon = addr.rfind(':');
-  if (colon == std::string::npos || colon == 0)
-    throw bad(rate_allowed ? "expected HOST:PORT[@HZ], e.g. 127.0.0.1:5500@60"
-                           : "expected HOST:PORT, e.g. 127.0.0.1:3000");
-  t.host = addr.substr(0, colon);
-  const std::string p = addr.substr(colon + 1);
-  char* end = nullptr;
-  const long v = std::strtol(p.c_str(), &end, 10);
-  if (p.empty() || *end != '\0' || v < 1 || v > 65535) throw bad("the port must be 1 to 65535");
-  t.port = static_cast<int>(v);
+  parse_host_port(addr, option, text,
+                  rate_allowed ? "expected HOST:PORT[@HZ], e.g. 127.0.0.1:5500@60"
+                               : "expected HOST:PORT, e.g. 127.0.0.1:3000",
+                  t.host, t.port);
   return t;
 }
 

@@ -29,14 +29,6 @@
 namespace heliflex::dds {
 namespace {
 
-// An observer's participant announces a 2 s lease (services 5 s): the writers drop a stopped or
-// killed monitor 2 s after its last sign of life. Until then it costs every write (a matched
-// reader that acknowledges nothing does, in Fast DDS 2.9.1; deploy/README.md "Observers").
-DdsOptions observer_dds(DdsOptions o) {
-  o.lease_s = 2.0;
-  return o;
-}
-
 class Monitor {
  public:
   Monitor(const CommonCli& cli, std::string name, std::string out_dir, double wait_s,

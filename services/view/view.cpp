@@ -277,7 +277,7 @@ class LiveView {
   LiveView(const CommonCli& cli, const ViewOptions& o, FrameStore& store)
       : o_(o),
         store_(store),
-        node_(observer_options(cli.dds), "heliflex-view"),
+        node_(observer_dds(cli.dds), "heliflex-view"),
         status_(node_, kObserverService, o.name),
         peers_(node_),
         config_r_(node_, topic::kRunConfig, QosClass::kState),
@@ -308,11 +308,6 @@ class LiveView {
   }
 
  private:
-  static DdsOptions observer_options(DdsOptions d) {
-    d.lease_s = 2.0;  // as a monitor: the writers drop a stopped view after 2 s
-    return d;
-  }
-
   void drain() {
     heliflex::RunConfig c;
     while (config_r_.take(c)) {
@@ -717,18 +712,7 @@ std::string default_view_name() {
 }
 
 void parse_http_address(const std::string& text, std::string& host, int& port) {
-  const auto colon = text.rfind(':');
-  const auto bad = [&](const std::string& why) {
-    return ConfigError("(command line)", "--http", "'" + text + "': " + why);
-  };
-  if (colon == std::string::npos || colon == 0)
-    throw bad("expected ADDR:PORT, e.g. 127.0.0.1:8080");
-  host = text.substr(0, colon);
-  const std::string p = text.substr(colon + 1);
-  char* end = nullptr;
-  const long v = std::strtol(p.c_str(), &end, 10);
-  if (p.empty() || *end != '\0' || v < 1 || v > 65535) throw bad("the port must be 1 to 65535");
-  port = static_cast<int>(v);
+  parse_host_port(text, "--http", text, "expected ADDR:PORT, e.g. 127.0.0.1:8080", host, port);
 }
 
 namespace {

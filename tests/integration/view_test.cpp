@@ -110,16 +110,7 @@ class View : public RunFixture {
   // The recorded CSV as rows by step (first column), values by column.
   static std::map<long long, std::vector<double>> rows(const std::filesystem::path& csv) {
     std::map<long long, std::vector<double>> r;
-    std::ifstream in(csv);
-    std::string line;
-    std::getline(in, line);
-    while (std::getline(in, line)) {
-      std::vector<double> v;
-      std::stringstream ss(line);
-      std::string cell;
-      while (std::getline(ss, cell, ',')) v.push_back(std::stod(cell));
-      r[static_cast<long long>(v[0])] = v;
-    }
+    for (auto& v : csv_numbers(csv)) r[static_cast<long long>(v[0])] = std::move(v);
     return r;
   }
 };

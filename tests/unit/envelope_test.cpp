@@ -40,16 +40,9 @@ std::vector<std::pair<long long, double>> airframe_rows(const std::filesystem::p
   return rows;
 }
 
-// A Bo 105 with its collective at 0 deg from rest 3 m above flat ground at 200 m: it falls
-// (about 0.8 s in vacuum) and the run of 3 s ends at the contact step.
-TEST(GroundContact, EndsTheFlightNamedAtTheStepAndKeepsTheRecording) {
-  const Scenario s = parse_scenario(
-      "system: bo105\naircraft: bo105.yaml\n"
-      "flight: {speed_kt: 0, altitude_m: 203, ground_elevation_m: 200}\n"
-      "fidelity: {modes_per_dof: 2, elements: 10}\nrun: {dt_s: 0.002, duration_s: 3}\n",
-      "ground.yaml");
-  EXPECT_EQ(s.ground_elevation_m, 200.0);
-  const auto dir = std::filesystem::temp_directory_path() / "heliflex-ground-contact-test";
+// Runs `s` in process recording into `dir` (emptied first) and returns the EnvelopeError's
+// message that ended it ("" if none did), printed.
+std::string envelope_event(const Scenario& s, const std::filesystem::path& dir) {
   std::filesystem::remove_all(dir);
   std::string what;
   {
@@ -61,6 +54,20 @@ TEST(GroundContact, EndsTheFlightNamedAtTheStepAndKeepsTheRecording) {
     }
   }
   std::printf("%s\n", what.c_str());
+  return what;
+}
+
+// A Bo 105 with its collective at 0 deg from rest 3 m above flat ground at 200 m: it falls
+// (about 0.8 s in vacuum) and the run of 3 s ends at the contact step.
+TEST(GroundContact, EndsTheFlightNamedAtTheStepAndKeepsTheRecording) {
+  const Scenario s = parse_scenario(
+      "system: bo105\naircraft: bo105.yaml\n"
+      "flight: {speed_kt: 0, altitude_m: 203, ground_elevation_m: 200}\n"
+      "fidelity: {modes_per_dof: 2, elements: 10}\nrun: {dt_s: 0.002, duration_s: 3}\n",
+      "ground.yaml");
+  EXPECT_EQ(s.ground_elevation_m, 200.0);
+  const auto dir = std::filesystem::temp_directory_path() / "heliflex-ground-contact-test";
+  const std::string what = envelope_event(s, dir);
   ASSERT_EQ(what.rfind(std::string(kEnvelopePrefix) + "the aircraft hit the ground at t = ", 0), 0u)
       << what;
   const auto rows = airframe_rows(dir);
@@ -100,17 +107,7 @@ TEST(RotorValidity, HugeCollectiveEndsWithTheRotorOutsideTheModel) {
       "  inputs: [{control: theta0, shape: step, start_s: 0.2, amplitude_deg: 10}]\n",
       "collective.yaml");
   const auto dir = std::filesystem::temp_directory_path() / "heliflex-rotor-validity-test";
-  std::filesystem::remove_all(dir);
-  std::string what;
-  {
-    Recorder rec(dir.string());
-    try {
-      run_in_process(s, &rec);
-    } catch (const EnvelopeError& e) {
-      what = e.what();
-    }
-  }
-  std::printf("%s\n", what.c_str());
+  const std::string what = envelope_event(s, dir);
   ASSERT_EQ(
       what.rfind(std::string(kEnvelopePrefix) + "the rotor left the model's validity at t = ", 0),
       0u)

@@ -55,6 +55,7 @@ RotorRole::RotorRole(const RotorInstallation& inst, const RotorFidelity& fid, do
     : inst_(inst),
       fid_(fid),
       gamma_(fuselage_to_o(inst.shaft_tilt, 0.0)),
+      cg_to_hub_(cg_to_hub_acceleration(gamma_, inst.hub_height, inst.cg_ahead)),
       rotor_(load_blade_file(inst.blade_file), config_of(inst, fid, dt)),
       table_(std::make_shared<AirfoilTable>(load_c81(inst.airfoil_file))),
       aero_(table_, inst.air_density, inst.speed_of_sound),
@@ -156,7 +157,7 @@ void RotorRole::step(const heliflex::ControlSample& c, const heliflex::AirframeS
     // The blades' modal inertia, taken implicitly by the airframe (its mass matrix less J): the
     // loads on the fuselage leave out J times the accelerations they were computed with, which
     // the airframe's solve puts back at its own (services/rotor/README.md, "Coupling").
-    const Mat6 T = cg_to_hub_acceleration(gamma_, inst_.hub_height, inst_.cg_ahead);
+    const Mat6& T = cg_to_hub_;
     const Mat6 J = rotor_.modal_inertia();
     // Only the rates of the body-axis components (u_dot .. r_dot): the w x v part of the CG's
     // acceleration is a function of the state, and a held march (the trim, the derivatives,

@@ -35,6 +35,18 @@ void require_run_name(const std::string& value, const std::string& option);
 // An observer's --name option (heliflex-monitor, heliflex-view), defaulting to `name`.
 void add_observer_name_option(CLI::App& app, std::string& name);
 
+// An observer's participant options (heliflex-monitor, heliflex-view, heliflex-bridge): a 2 s
+// lease (services 5 s), so that the writers drop a stopped or killed observer 2 s after its last
+// sign of life. Until then it costs every write (a matched reader that acknowledges nothing
+// does, in Fast DDS 2.9.1; deploy/README.md "Observers").
+DdsOptions observer_dds(DdsOptions o);
+
+// "HOST:PORT" -> host and port (1 to 65535); otherwise ConfigError naming the command-line
+// `option` and quoting `quoted` (the option's whole text) with `expected` (e.g. "expected
+// ADDR:PORT, e.g. 127.0.0.1:8080") or the port's range.
+void parse_host_port(const std::string& text, const std::string& option, const std::string& quoted,
+                     const std::string& expected, std::string& host, int& port);
+
 // An observer's default name: <prefix>-<host>-<pid>, the host cut to 40 characters of the
 // allowed ones (heliflex-monitor: "monitor", heliflex-view: "view").
 std::string default_observer_name(const std::string& prefix);

@@ -114,7 +114,8 @@ class RotorRole final : public heliflex::RotorModel {
   // blade's length R - eR (a tip equivalent angle of 14.5 deg). The modal analysis is linear
   // (small deflections, Eqs. 1-9) and the kinematics turn a deflection w into a rotation
   // asin(w / (r - eR)) (Eqs. 21-24), defined only below r - eR. The trimmed Bo 105 at 80 kt
-  // deflects its tips about 0.2 m in flap (5 %); the Bo 105 blade is 4.54 m long, the limit 1.135 m.
+  // deflects its tips about 0.2 m in flap (5 %); the Bo 105 blade is 4.54 m long, the limit 1.135
+  // m.
   static constexpr double kTipDeflectionLimit = 0.25;
 
  private:
@@ -125,6 +126,7 @@ class RotorRole final : public heliflex::RotorModel {
   RotorInstallation inst_;
   RotorFidelity fid_;
   Mat3 gamma_;
+  Mat6 cg_to_hub_;  // cg_to_hub_acceleration of the installation (loads.hpp)
   ElasticRotor rotor_;
   std::shared_ptr<const AirfoilTable> table_;
   QuasiSteadyAerodynamics aero_;
