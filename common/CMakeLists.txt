@@ -3,7 +3,7 @@
 # in-process harness and the DDS shells that run models are in services/.
 add_library(heliflex_core
   yaml_fields.cpp errors.cpp scenario.cpp control_schedule.cpp recorder.cpp recorder_hdf5.cpp
-  report.cpp state_archive.cpp checkpoint.cpp messages.cpp
+  report.cpp state_archive.cpp checkpoint.cpp messages.cpp control_travel.cpp
   atmosphere.cpp build_id.cpp schema.cpp config_schemas.cpp
   data_dir.cpp shm_files.cpp gnuplot.cpp)
 target_include_directories(heliflex_core PUBLIC
@@ -23,7 +23,7 @@ target_compile_options(heliflex_core PRIVATE ${HELIFLEX_WARNINGS})
 
 # heliflex_dds: participant, QoS, typed endpoints, status and peers (no model: the service
 # shells that run models are heliflex_shell in services/).
-add_library(heliflex_dds dds/node.cpp dds/service_base.cpp dds/placement.cpp
+add_library(heliflex_dds dds/node.cpp dds/convert.cpp dds/service_base.cpp dds/placement.cpp
   dds/min_separation_filter.cpp)
 target_include_directories(heliflex_dds PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/dds)
 # OpenSSL (libssl-dev, already a dependency of Fast DDS security): certificates are checked

@@ -53,17 +53,25 @@ std::string in_dir(const std::string& dir, const std::string& name) {
 }
 }  // namespace
 
-void parse_record_rate(const std::string& spec, const std::string& option, RecordRates& r) {
-  constexpr long long RecordRates::*kRate[] = {&RecordRates::controls, &RecordRates::airframe_state,
-                                               &RecordRates::rotor_loads, &RecordRates::rotor_state,
-                                               &RecordRates::blade_loads};
+namespace {
+std::string recorded_topic_names() {
   std::string names;
+  for (const char* n : kRecordedTopicNames) names += (names.empty() ? "" : ", ") + std::string(n);
+  return names;
+}
+}  // namespace
+
+std::string record_rate_help() {
+  return "TOPIC=every:N: record only every N-th step of a topic (" + recorded_topic_names() +
+         "); repeatable, default every step";
+}
+
+void parse_record_rate(const std::string& spec, const std::string& option, RecordRates& r) {
   long long* rate = nullptr;
   const auto eq = spec.find('=');
-  for (std::size_t i = 0; i < std::size(kRecordedTopicNames); ++i) {
-    names += (i ? ", " : "") + std::string(kRecordedTopicNames[i]);
-    if (spec.compare(0, eq, kRecordedTopicNames[i]) == 0) rate = &(r.*kRate[i]);
-  }
+  for (std::size_t i = 0; i < kRecordedTopicNames.size(); ++i)
+    if (eq != std::string::npos && spec.compare(0, eq, kRecordedTopicNames[i]) == 0)
+      rate = &r.every[i];
   const std::string value = eq == std::string::npos ? "" : spec.substr(eq + 1);
   long long n = 0;
   std::size_t used = 0;
@@ -76,8 +84,8 @@ void parse_record_rate(const std::string& spec, const std::string& option, Recor
   }
   if (!rate || used == 0 || used != value.size() - 6 || n < 1 || n > 1000000)
     throw ConfigError("(command line)", option,
-                      "'" + spec + "' is not allowed; TOPIC=every:N, TOPIC one of " + names +
-                          ", N in [1, 1000000]");
+                      "'" + spec + "' is not allowed; TOPIC=every:N, TOPIC one of " +
+                          recorded_topic_names() + ", N in [1, 1000000]");
   *rate = n;
 }
 
@@ -130,56 +138,35 @@ void TopicFile::flush() {
   if (csv_) csv_->flush();
 }
 
+namespace {
+// A sample type whose columns do not depend on the model (no variable-length field).
+template <class S>
+bool fixed_columns() {
+  bool fixed = true;
+  auto visit = [&fixed](std::string_view, const auto& x, const Columns&) {
+    if constexpr (
+        requires { x.capacity(); } || requires { x.seqs; })
+      fixed = false;
+  };
+  const S s{};
+  S::fields(visit, s);
+  return fixed;
+}
+}  // namespace
+
 Recorder::Recorder(const std::string& dir, const RecordRates& rates, RecordFormat format)
     : dir_(dir),
       rates_(rates),
       h5_(format == RecordFormat::kHdf5 ? hdf5_open(in_dir(dir, "recording.h5")) : nullptr),
-      controls_(format, dir, kRecordedTopicNames[0], h5_.get()),
-      airframe_(format, dir, kRecordedTopicNames[1], h5_.get()),
-      loads_(format, dir, kRecordedTopicNames[2], h5_.get()),
-      rotor_state_(format, dir, kRecordedTopicNames[3], h5_.get()),
-      blade_loads_(format, dir, kRecordedTopicNames[4], h5_.get()),
       status_(in_dir(dir, "service_status.csv")),
       last_flush_(std::chrono::steady_clock::now()) {
-  // The step inputs' columns come from their field lists (message_fields.hpp).
-  controls_.header(csv_header<ControlSample>());
-  airframe_.header(csv_header<AirframeSample>());
-  loads_.header(csv_header<RotorLoadsSample>());
+  files_.reserve(kRecordedTopicCount);
+  for_each_recorded([&]<std::size_t I, class Sample>() {
+    files_.emplace_back(format, dir, kRecordedTopicNames[I], h5_.get());
+    // Fixed columns: the header now, so that a topic no sample reached still has one.
+    if (fixed_columns<Sample>()) files_.back().header(csv_header<Sample>());
+  });
   status_.header("service,instance,state,step,t[s],heartbeat,message");
-}
-
-void Recorder::controls(const ControlSample& c) {
-  if (c.step % rates_.controls != 0) return;
-  csv_values(c, row_);
-  controls_.row(row_);
-}
-
-void Recorder::airframe(const AirframeSample& a) {
-  if (a.step % rates_.airframe_state != 0) return;
-  csv_values(a, row_);
-  airframe_.row(row_);
-}
-
-void Recorder::rotor_loads(const RotorLoadsSample& l) {
-  if (l.step % rates_.rotor_loads != 0) return;
-  csv_values(l, row_);
-  loads_.row(row_);
-}
-
-// The rotor state's and a blade's columns depend on the model (inflow and modal states, blade
-// stations): the header comes from the first sample's field list.
-void Recorder::rotor_state(const RotorStateSample& s) {
-  if (s.step % rates_.rotor_state != 0) return;
-  if (!rotor_state_.header_written()) rotor_state_.header(csv_header(s), integer_columns(s));
-  csv_values(s, row_);
-  rotor_state_.row(row_);
-}
-
-void Recorder::blade_loads(const BladeLoadsSample& b) {
-  if (b.step % rates_.blade_loads != 0) return;
-  if (!blade_loads_.header_written()) blade_loads_.header(csv_header(b), integer_columns(b));
-  csv_values(b, row_);
-  blade_loads_.row(row_);
 }
 
 void Recorder::status(const std::string& service, const std::string& instance,
@@ -193,11 +180,7 @@ void Recorder::status(const std::string& service, const std::string& instance,
 }
 
 void Recorder::flush() {
-  controls_.flush();
-  airframe_.flush();
-  loads_.flush();
-  rotor_state_.flush();
-  blade_loads_.flush();
+  for (TopicFile& f : files_) f.flush();
   if (h5_) hdf5_flush(*h5_);
   status_.flush();
   last_flush_ = std::chrono::steady_clock::now();

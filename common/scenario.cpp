@@ -6,7 +6,9 @@
 #include <sstream>
 
 #include "heliflex/control_schedule.hpp"
+#include "heliflex/data_dir.hpp"
 #include "heliflex/errors.hpp"
+#include "heliflex/schema.hpp"
 #include "heliflex/yaml_fields.hpp"
 
 namespace heliflex {
@@ -157,6 +159,29 @@ Scenario replay_scenario(const Scenario& s, const std::string& controls_csv) {
 
 Scenario load_scenario_file(const std::string& file) {
   return parse_scenario(read_config_file(file), file);
+}
+
+// The aircraft file named in the scenario: as given if it exists, else in the data's aircraft/
+// (HELIFLEX_DATA_DIR or the installed tree's, heliflex/data_dir.hpp). Each host resolves it
+// itself: the scenario travels in the run config, the files do not.
+std::string aircraft_file(const Scenario& s) {
+  const YamlFields top(s.root, s.file, scenario_schema());
+  const std::string name = top.text("aircraft");
+  const std::filesystem::path dir = data_path("aircraft");
+  for (const auto& p : {std::filesystem::path(name), dir / name})
+    if (std::filesystem::exists(p)) return p.string();
+  throw ConfigError(s.file, "aircraft",
+                    "'" + name + "' not found (looked as given and in " + dir.string() +
+                        "; HELIFLEX_DATA_DIR sets the data folder)");
+}
+
+Atmosphere flight_atmosphere(const Scenario& s) {
+  const YamlFields top(s.root, s.file, scenario_schema());
+  const auto f = top.optional_child("flight");
+  if (!f) return isa(0.0);
+  Atmosphere a = isa(f->number("altitude_m"), f->number("isa_temperature_offset_k"));
+  if (f->has("air_density_kg_m3")) a.density_kg_m3 = f->number("air_density_kg_m3");
+  return a;
 }
 
 }  // namespace heliflex

@@ -11,24 +11,27 @@ set_target_properties(heliflex_models PROPERTIES EXPORT_NAME models)
 target_compile_options(heliflex_models PRIVATE ${HELIFLEX_WARNINGS})
 # heliflex_shell: the DDS shells that run the models (the role service of rotor, airframe and
 # controls, and the conversions between the model structs and the IDL types).
-add_library(heliflex_shell shell/convert.cpp shell/role_service.cpp shell/role_loop.cpp
+add_library(heliflex_shell shell/trim_convert.cpp shell/role_service.cpp shell/role_loop.cpp
   shell/role_steps.cpp shell/role_trim.cpp shell/role_checkpoint.cpp)
 target_include_directories(heliflex_shell PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/shell)
 target_link_libraries(heliflex_shell PUBLIC heliflex_dds heliflex_models)
 target_compile_options(heliflex_shell PRIVATE ${HELIFLEX_WARNINGS})
-# The supervisor's and the monitor's logic, as libraries their programs (and tests) call.
+# The supervisor's and the monitor's logic, as libraries their programs (and tests) call. The
+# monitor, like every observer (view, bridge), links the DDS plumbing and the message types only:
+# no model library (tests/structure/observers_link_no_model_test.sh).
 foreach(lib supervisor monitor)
   add_library(heliflex_${lib} ${lib}/${lib}.cpp)
   target_include_directories(heliflex_${lib} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/${lib})
-  target_link_libraries(heliflex_${lib} PUBLIC heliflex_shell)
   target_compile_options(heliflex_${lib} PRIVATE ${HELIFLEX_WARNINGS})
 endforeach()
+target_link_libraries(heliflex_supervisor PUBLIC heliflex_shell)
+target_link_libraries(heliflex_monitor PUBLIC heliflex_dds)
 foreach(svc supervisor controls monitor)
   add_executable(heliflex-${svc} ${svc}/main.cpp)
-  target_link_libraries(heliflex-${svc} PRIVATE heliflex_shell)
   target_compile_options(heliflex-${svc} PRIVATE ${HELIFLEX_WARNINGS})
 endforeach()
-target_link_libraries(heliflex-supervisor PRIVATE heliflex_supervisor)
+target_link_libraries(heliflex-supervisor PRIVATE heliflex_supervisor heliflex_shell)
+target_link_libraries(heliflex-controls PRIVATE heliflex_shell)
 target_link_libraries(heliflex-monitor PRIVATE heliflex_monitor)
 add_executable(heliflex-sim sim/main.cpp)
 target_link_libraries(heliflex-sim PRIVATE heliflex_models CLI11::CLI11)
@@ -44,7 +47,7 @@ target_link_libraries(heliflex_stick PUBLIC heliflex_models SDL2::SDL2)
 target_include_directories(heliflex_stick PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/stick)
 target_compile_options(heliflex_stick PRIVATE ${HELIFLEX_WARNINGS})
 add_executable(heliflex-stick stick/main.cpp)
-target_link_libraries(heliflex-stick PRIVATE heliflex_stick heliflex_shell)
+target_link_libraries(heliflex-stick PRIVATE heliflex_stick heliflex_dds)
 target_compile_options(heliflex-stick PRIVATE ${HELIFLEX_WARNINGS})
 
 # heliflex-view: the live view (cpp-httplib, Debian libcpp-httplib-dev, through pkg-config). Its
@@ -93,7 +96,7 @@ add_custom_command(
   VERBATIM)
 add_library(heliflex_view view/view.cpp ${CMAKE_BINARY_DIR}/generated/view_page.cpp)
 target_include_directories(heliflex_view PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/view)
-target_link_libraries(heliflex_view PUBLIC heliflex_shell PRIVATE PkgConfig::HTTPLIB)
+target_link_libraries(heliflex_view PUBLIC heliflex_dds PRIVATE PkgConfig::HTTPLIB)
 target_compile_options(heliflex_view PRIVATE ${HELIFLEX_WARNINGS})
 add_executable(heliflex-view view/main.cpp)
 target_link_libraries(heliflex-view PRIVATE heliflex_view)
@@ -108,7 +111,7 @@ target_include_directories(heliflex_bridge_codec PUBLIC ${CMAKE_CURRENT_SOURCE_D
 target_link_libraries(heliflex_bridge_codec PUBLIC Eigen3::Eigen)
 target_compile_options(heliflex_bridge_codec PRIVATE ${HELIFLEX_WARNINGS})
 add_library(heliflex_bridge bridge/bridge.cpp)
-target_link_libraries(heliflex_bridge PUBLIC heliflex_bridge_codec heliflex_shell)
+target_link_libraries(heliflex_bridge PUBLIC heliflex_bridge_codec heliflex_dds)
 target_compile_options(heliflex_bridge PRIVATE ${HELIFLEX_WARNINGS})
 add_executable(heliflex-bridge bridge/main.cpp)
 target_link_libraries(heliflex-bridge PRIVATE heliflex_bridge)

@@ -23,9 +23,9 @@ heliflex_gtest(unit_tests LABEL unit TIMEOUT 60 LINK heliflex_models
 
 # The topic table against make-certs.sh and idl/README.md (header only: no DDS linked).
 heliflex_gtest(topology_tests LABEL unit TIMEOUT 60 SOURCES unit/topology_test.cpp)
-target_include_directories(topology_tests PRIVATE ${CMAKE_SOURCE_DIR}/common/dds)
+target_include_directories(topology_tests PRIVATE ${CMAKE_SOURCE_DIR}/common/dds ${CMAKE_SOURCE_DIR}/common)
 
-heliflex_gtest(message_fields_tests LABEL unit TIMEOUT 60 LINK heliflex_shell
+heliflex_gtest(message_fields_tests LABEL unit TIMEOUT 60 LINK heliflex_dds
   SOURCES unit/message_fields_test.cpp)
 heliflex_gtest(min_separation_filter_tests LABEL unit TIMEOUT 60 LINK heliflex_dds
   SOURCES unit/min_separation_filter_test.cpp)
@@ -142,6 +142,10 @@ set_tests_properties(install.consumer PROPERTIES LABELS integration TIMEOUT 400)
 add_test(NAME structure.common_independent
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/structure/common_independent_test.sh ${CMAKE_SOURCE_DIR})
 set_tests_properties(structure.common_independent PROPERTIES LABELS unit)
+add_test(NAME structure.observers_link_no_model
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/structure/observers_link_no_model_test.sh
+          ${CMAKE_BINARY_DIR}/bin ${CMAKE_SOURCE_DIR})
+set_tests_properties(structure.observers_link_no_model PROPERTIES LABELS unit)
 endif()
 
 if(HELIFLEX_BUILD_BENCHMARKS)

@@ -251,3 +251,23 @@ S from_csv_values(const double* row) {
 }
 
 }  // namespace heliflex
+
+// A message's field list written once, as an X-macro LIST(F) that calls F(member, column names,
+// unit) for each field in the IDL's order, gives the message both
+//   fields(v, s):     v(name, s.member, Columns{names, unit}) per field (the list above), and
+//   members(v, s, m): v(s.member, m.member()) per field, pairing each field with the accessor of
+//                     the same name of another type M: the IDL type, whose conversions follow
+//                     from it (heliflex/dds/convert.hpp).
+// In the message struct: HELIFLEX_MESSAGE_FIELDS(LIST).
+#define HELIFLEX_FIELD_VISIT_(member, names, unit) \
+  v(#member, s.member, ::heliflex::Columns{names, unit});
+#define HELIFLEX_FIELD_PAIR_(member, names, unit) v(s.member, m.member());
+#define HELIFLEX_MESSAGE_FIELDS(LIST)     \
+  template <class V, class S>             \
+  static void fields(V& v, S& s) {        \
+    LIST(HELIFLEX_FIELD_VISIT_)           \
+  }                                       \
+  template <class V, class S, class M>    \
+  static void members(V& v, S& s, M& m) { \
+    LIST(HELIFLEX_FIELD_PAIR_)            \
+  }

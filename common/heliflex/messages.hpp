@@ -15,6 +15,16 @@ namespace heliflex {
 
 using Vec3 = std::array<double, 3>;
 
+// Each recorded message's one field list (message_fields.hpp): F(member, CSV columns, unit) per
+// field, in the IDL's order, members named as the IDL type's.
+#define HELIFLEX_CONTROL_SAMPLE_FIELDS(F) \
+  F(step, "step", "")                     \
+  F(t, "t", "s")                          \
+  F(theta0, "theta0", "rad")              \
+  F(theta1s, "theta1s", "rad")            \
+  F(theta1c, "theta1c", "rad")            \
+  F(theta0tr, "theta0tr", "rad")          \
+  F(aux, "aux0,aux1,aux2,aux3", "N")
 struct ControlSample {
   std::int64_t step = 0;
   double t = 0;                 // s
@@ -24,21 +34,12 @@ struct ControlSample {
   double theta0tr = 0;          // rad, tail rotor collective
   std::array<double, 4> aux{};  // verification systems: external inputs (N)
   bool operator==(const ControlSample&) const = default;
-  template <class V, class S>  // the one field list (message_fields.hpp)
-  static void fields(V& v, S& s) {
-    v("step", s.step, Columns{"step", ""});
-    v("t", s.t, Columns{"t", "s"});
-    v("theta0", s.theta0, Columns{"theta0", "rad"});
-    v("theta1s", s.theta1s, Columns{"theta1s", "rad"});
-    v("theta1c", s.theta1c, Columns{"theta1c", "rad"});
-    v("theta0tr", s.theta0tr, Columns{"theta0tr", "rad"});
-    v("aux", s.aux, Columns{"aux0,aux1,aux2,aux3", "N"});
-  }
+  HELIFLEX_MESSAGE_FIELDS(HELIFLEX_CONTROL_SAMPLE_FIELDS)
 };
 
 // The pilot's controls as a stick, a cockpit or a script writes them (PilotInput topic):
 // positions as fractions of each control's travel. Turned into blade angles by the aircraft's
-// control travel (services/models/heliflex/pilot_controls.hpp).
+// control travel (heliflex/control_travel.hpp).
 struct PilotSample {
   std::uint64_t sequence = 0;  // +1 per sample of one source
   double collective = 0;       // 0 (lever full down) .. 1 (full up)
@@ -49,6 +50,16 @@ struct PilotSample {
   bool scas_on = false;        // button: stability augmentation engaged
 };
 
+#define HELIFLEX_AIRFRAME_SAMPLE_FIELDS(F)     \
+  F(step, "step", "")                          \
+  F(t, "t", "s")                               \
+  F(position, "x_earth,y_earth,z_earth", "m")  \
+  F(velocity, "u,v,w", "m/s")                  \
+  F(rates, "p,q,r", "rad/s")                   \
+  F(quaternion, "q_w,q_x,q_y,q_z", "")         \
+  F(euler, "phi,theta,psi", "rad")             \
+  F(velocity_dot, "u_dot,v_dot,w_dot", "m/s2") \
+  F(rates_dot, "p_dot,q_dot,r_dot", "rad/s2")
 struct AirframeSample {
   std::int64_t step = 0;
   double t = 0;                                  // s
@@ -60,20 +71,24 @@ struct AirframeSample {
   Vec3 velocity_dot{};                           // m/s^2
   Vec3 rates_dot{};                              // rad/s^2
   bool operator==(const AirframeSample&) const = default;
-  template <class V, class S>  // the one field list (message_fields.hpp)
-  static void fields(V& v, S& s) {
-    v("step", s.step, Columns{"step", ""});
-    v("t", s.t, Columns{"t", "s"});
-    v("position", s.position, Columns{"x_earth,y_earth,z_earth", "m"});
-    v("velocity", s.velocity, Columns{"u,v,w", "m/s"});
-    v("rates", s.rates, Columns{"p,q,r", "rad/s"});
-    v("quaternion", s.quaternion, Columns{"q_w,q_x,q_y,q_z", ""});
-    v("euler", s.euler, Columns{"phi,theta,psi", "rad"});
-    v("velocity_dot", s.velocity_dot, Columns{"u_dot,v_dot,w_dot", "m/s2"});
-    v("rates_dot", s.rates_dot, Columns{"p_dot,q_dot,r_dot", "rad/s2"});
-  }
+  HELIFLEX_MESSAGE_FIELDS(HELIFLEX_AIRFRAME_SAMPLE_FIELDS)
 };
 
+#define HELIFLEX_ROTOR_LOADS_SAMPLE_FIELDS(F)                                          \
+  F(step, "step", "")                                                                  \
+  F(t, "t", "s")                                                                       \
+  F(force_fus, "Fx_fus,Fy_fus,Fz_fus", "N")                                            \
+  F(moment_fus, "Mx_fus,My_fus,Mz_fus", "Nm")                                          \
+  F(force_hub_o, "Fx_O,Fy_O,Fz_O", "N")                                                \
+  F(moment_hub_o, "Mx_O,My_O,Mz_O", "Nm")                                              \
+  F(thrust, "thrust", "N")                                                             \
+  F(torque, "torque", "Nm")                                                            \
+  F(power, "power", "W")                                                               \
+  F(modal_inertia,                                                                     \
+    "J11,J12,J13,J14,J15,J16,J22,J23,J24,J25,J26,J33,J34,J35,J36,J44,J45,J46,J55,J56," \
+    "J66",                                                                             \
+    "kg,kg,kg,kgm,kgm,kgm,kg,kg,kgm,kgm,kgm,kg,kgm,kgm,kgm,kgm2,kgm2,kgm2,kgm2,kgm2,"  \
+    "kgm2")
 struct RotorLoadsSample {
   std::int64_t step = 0;
   double t = 0;         // s
@@ -88,25 +103,20 @@ struct RotorLoadsSample {
   // of the 6x6, row by row; kg, kg m, kg m^2.
   std::array<double, 21> modal_inertia{};
   bool operator==(const RotorLoadsSample&) const = default;
-  template <class V, class S>  // the one field list (message_fields.hpp)
-  static void fields(V& v, S& s) {
-    v("step", s.step, Columns{"step", ""});
-    v("t", s.t, Columns{"t", "s"});
-    v("force_fus", s.force_fus, Columns{"Fx_fus,Fy_fus,Fz_fus", "N"});
-    v("moment_fus", s.moment_fus, Columns{"Mx_fus,My_fus,Mz_fus", "Nm"});
-    v("force_hub_o", s.force_hub_o, Columns{"Fx_O,Fy_O,Fz_O", "N"});
-    v("moment_hub_o", s.moment_hub_o, Columns{"Mx_O,My_O,Mz_O", "Nm"});
-    v("thrust", s.thrust, Columns{"thrust", "N"});
-    v("torque", s.torque, Columns{"torque", "Nm"});
-    v("power", s.power, Columns{"power", "W"});
-    v("modal_inertia", s.modal_inertia,
-      Columns{"J11,J12,J13,J14,J15,J16,J22,J23,J24,J25,J26,J33,J34,J35,J36,J44,J45,J46,J55,J56,"
-              "J66",
-              "kg,kg,kg,kgm,kgm,kgm,kg,kg,kgm,kgm,kgm,kg,kgm,kgm,kgm,kgm2,kgm2,kgm2,kgm2,kgm2,"
-              "kgm2"});
-  }
+  HELIFLEX_MESSAGE_FIELDS(HELIFLEX_ROTOR_LOADS_SAMPLE_FIELDS)
 };
 
+#define HELIFLEX_ROTOR_STATE_SAMPLE_FIELDS(F)                     \
+  F(step, "step", "")                                             \
+  F(t, "t", "s")                                                  \
+  F(azimuth, "azimuth", "rad")                                    \
+  F(omega, "omega", "rad/s")                                      \
+  F(multiblade, "beta0,beta1c,beta1s,zeta0,zeta1c,zeta1s", "rad") \
+  F(torsion_mbc, "theta_el0,theta_el1c,theta_el1s", "rad")        \
+  F(thrust_coefficient, "CT", "")                                 \
+  F(power, "power", "W")                                          \
+  F(inflow_states, "inflow_{}", "")                               \
+  F(modal_states, "modal_{}", "")
 struct RotorStateSample {
   std::int64_t step = 0;
   double t = 0;                        // s
@@ -119,19 +129,7 @@ struct RotorStateSample {
   std::vector<double> inflow_states;  // sized once at configuration
   std::vector<double> modal_states;   // generalized coordinates (verification: x2, v2)
   bool operator==(const RotorStateSample&) const = default;
-  template <class V, class S>  // the one field list (message_fields.hpp)
-  static void fields(V& v, S& s) {
-    v("step", s.step, Columns{"step", ""});
-    v("t", s.t, Columns{"t", "s"});
-    v("azimuth", s.azimuth, Columns{"azimuth", "rad"});
-    v("omega", s.omega, Columns{"omega", "rad/s"});
-    v("multiblade", s.multiblade, Columns{"beta0,beta1c,beta1s,zeta0,zeta1c,zeta1s", "rad"});
-    v("torsion_mbc", s.torsion_mbc, Columns{"theta_el0,theta_el1c,theta_el1s", "rad"});
-    v("thrust_coefficient", s.thrust_coefficient, Columns{"CT", ""});
-    v("power", s.power, Columns{"power", "W"});
-    v("inflow_states", s.inflow_states, Columns{"inflow_{}", ""});
-    v("modal_states", s.modal_states, Columns{"modal_{}", ""});
-  }
+  HELIFLEX_MESSAGE_FIELDS(HELIFLEX_ROTOR_STATE_SAMPLE_FIELDS)
 };
 
 struct BladeLoadsSample {

@@ -5,6 +5,7 @@
 // exact for doubles). Files are flushed at least every `flush_interval` and on destruction.
 #pragma once
 
+#include <array>
 #include <chrono>
 #include <cstdio>
 #include <memory>
@@ -12,6 +13,7 @@
 #include <vector>
 
 #include "heliflex/messages.hpp"
+#include "heliflex/topic_list.hpp"
 
 namespace heliflex {
 
@@ -41,16 +43,27 @@ class CsvFile {
 // Which steps of each recorded topic are written: a step k is written when k % every == 0 (so
 // that every recorder of a run, in process or distributed, keeps the same rows). The blade
 // loads of a kept step are written for every blade. Default: every step of every topic.
-// The recorded lockstep topics, by the names of their files (NAME.csv) and HDF5 datasets (/NAME).
-inline constexpr const char* kRecordedTopicNames[] = {"controls", "airframe_state", "rotor_loads",
-                                                      "rotor_state", "blade_loads"};
+// The recorded lockstep topics, by the names of their files (NAME.csv) and HDF5 datasets (/NAME),
+// in the topic list's order (topic_list.hpp).
+inline constexpr auto kRecordedTopicNames = [] {
+  std::array<const char*, kRecordedTopicCount> names{};
+  for (std::size_t i = 0; i < kRecordedTopicCount; ++i) names[i] = kRecordedTopics[i].file;
+  return names;
+}();
 struct RecordRates {
-  long long controls = 1, airframe_state = 1, rotor_loads = 1, rotor_state = 1, blade_loads = 1;
+  RecordRates() { every.fill(1); }
+  std::array<long long, kRecordedTopicCount> every;  // by recorded_index
+  template <class Sample>
+  long long of() const {
+    return every[recorded_index<Sample>];
+  }
   bool operator==(const RecordRates&) const = default;
 };
-// Applies one "TOPIC=every:N" (TOPIC one of controls, airframe_state, rotor_loads, rotor_state,
-// blade_loads; N 1 to 1000000) to `rates`; ConfigError naming `option` and the allowed values.
+// Applies one "TOPIC=every:N" (TOPIC one of kRecordedTopicNames; N 1 to 1000000) to `rates`;
+// ConfigError naming `option` and the allowed values.
 void parse_record_rate(const std::string& spec, const std::string& option, RecordRates& rates);
+// The --record option's help: "TOPIC=every:N: ... (controls, airframe_state, ...)".
+std::string record_rate_help();
 
 // How a recorder writes the lockstep topics: one CSV file per topic, or one HDF5 file
 // (recording.h5) with a dataset per topic (recorder_hdf5.cpp). service_status.csv is CSV in both.
@@ -96,11 +109,18 @@ class Recorder {
                     RecordFormat format = RecordFormat::kCsv);
   Recorder(const Recorder&) = delete;
   Recorder& operator=(const Recorder&) = delete;
-  void controls(const ControlSample& c);
-  void airframe(const AirframeSample& a);
-  void rotor_loads(const RotorLoadsSample& l);
-  void rotor_state(const RotorStateSample& s);
-  void blade_loads(const BladeLoadsSample& b);
+  // Records a sample of a recorded topic (topic_list.hpp) if its step is kept (RecordRates).
+  // A topic's header comes from its field list: when the recorder opens for a topic of fixed
+  // columns, from its first sample for one whose columns the model sizes (rotor state, blades).
+  template <class Sample>
+  void record(const Sample& s) {
+    constexpr std::size_t i = recorded_index<Sample>;
+    if (s.step % rates_.every[i] != 0) return;
+    TopicFile& f = files_[i];
+    if (!f.header_written()) f.header(csv_header(s), integer_columns(s));
+    csv_values(s, row_);
+    f.row(row_);
+  }
   // Service status and other slow topics are recorded by the monitor as free text rows.
   void status(const std::string& service, const std::string& instance, const std::string& state,
               long long step, double t, unsigned long long heartbeat, const std::string& message);
@@ -112,7 +132,7 @@ class Recorder {
   std::string dir_;
   RecordRates rates_;
   Hdf5RecordingPtr h5_;
-  TopicFile controls_, airframe_, loads_, rotor_state_, blade_loads_;
+  std::vector<TopicFile> files_;  // by recorded_index
   CsvFile status_;
   std::vector<double> row_;  // reused buffer
   std::chrono::steady_clock::time_point last_flush_;

@@ -8,6 +8,8 @@
 #include <limits>
 #include <string>
 
+#include "heliflex/atmosphere.hpp"
+
 namespace heliflex {
 
 enum class PacingMode { kAsFastAsPossible, kRealTime, kFactor };
@@ -101,5 +103,16 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& name);
 // `controls_csv` (controls.source: replay) as fast as possible: the pilot and the SCAS are in
 // the recording, so live keys, scas and scheduled inputs are dropped.
 Scenario replay_scenario(const Scenario& s, const std::string& controls_csv);
+
+// The aircraft file named in the scenario: as given if it exists, else in the data's aircraft/
+// (HELIFLEX_DATA_DIR or the installed tree's, heliflex/data_dir.hpp); ConfigError naming the
+// scenario's `aircraft` key when neither exists.
+std::string aircraft_file(const Scenario& s);
+
+// The flight's air: the ISA at flight.altitude_m (default 0) with flight.isa_temperature_offset_k
+// (default 0); flight.air_density_kg_m3, when given, replaces the density (the speed of sound
+// stays the ISA temperature's). One atmosphere for the whole run: the density does not follow
+// the aircraft's height as it climbs or descends (an approximation: 0.1 % per 10 m).
+Atmosphere flight_atmosphere(const Scenario& s);
 
 }  // namespace heliflex

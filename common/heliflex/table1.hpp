@@ -5,7 +5,7 @@
 // (Derivatives::A, rows u v w p q r of the accelerations, columns u v w p q r; Derivatives::B,
 // columns theta0 theta1s theta1c theta0tr). NaN: not identified. Control derivatives there are
 // per % of full control travel, positive input collective up, stick aft, stick right; report.json
-// gives ours so from the aircraft file's travel (table1_rad_per_percent, pilot_controls.hpp).
+// gives ours so from the aircraft file's travel (table1_rad_per_percent, control_travel.hpp).
 // One table for report.json's names, heliflex-report and the validation tests.
 #pragma once
 

@@ -15,7 +15,7 @@
 #include <numbers>
 #include <thread>
 
-#include "heliflex/bo105_system.hpp"
+#include "heliflex/scenario.hpp"
 #include "heliflex/dds/convert.hpp"
 #include "heliflex/errors.hpp"
 
@@ -167,13 +167,8 @@ class Bridge {
     }
     heliflex::TrimResult trim;
     while (trim_r_.take(trim))
-      if (run_ && trim.run_id() == run_id_ && trim.converged() && run_->controls.trim) {
-        const TrimSolution t = from_idl(trim);
-        run_->controls.trim->theta0 = t.controls[0];
-        run_->controls.trim->theta1s = t.controls[1];
-        run_->controls.trim->theta1c = t.controls[2];
-        run_->controls.trim->theta0tr = t.controls[3];
-      }
+      if (run_ && trim.run_id() == run_id_ && trim.converged() && run_->controls.trim)
+        trimmed_controls(trim, *run_->controls.trim);
     ControlSample cs;
     while (controls_r_.take(controls_msg_)) {
       if (controls_msg_.run_id() != run_id_) continue;

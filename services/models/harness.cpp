@@ -32,7 +32,7 @@ HarnessResult run_in_process(const Scenario& s, Recorder* rec, ControlsModel& co
 
   const double t0 = 0.0;
   AirframeSample af = start.airframe ? *start.airframe : airframe->initial_state(t0);
-  if (rec) rec->airframe(af);
+  if (rec) rec->record(af);
   using clock = std::chrono::steady_clock;
   const auto wall_start = clock::now();
   for (std::int64_t k = start.step; k < s.n_steps; ++k) {
@@ -56,11 +56,11 @@ HarnessResult run_in_process(const Scenario& s, Recorder* rec, ControlsModel& co
     res.step_wall_us.push_back(
         std::chrono::duration<double, std::micro>(clock::now() - ts).count());
     if (rec) {
-      rec->controls(c);
-      rec->rotor_loads(out.loads);
-      rec->rotor_state(out.state);
-      for (const auto& b : out.blade_loads) rec->blade_loads(b);
-      rec->airframe(af);
+      rec->record(c);
+      rec->record(out.loads);
+      rec->record(out.state);
+      for (const auto& b : out.blade_loads) rec->record(b);
+      rec->record(af);
     }
     ++res.steps;
     if (on_ground(af.position[2], s.ground_elevation_m)) {

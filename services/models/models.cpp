@@ -109,20 +109,6 @@ class ScasControls final : public ControlsModel {
 
 }  // namespace
 
-// The aircraft file named in the scenario: as given if it exists, else in the data's aircraft/
-// (HELIFLEX_DATA_DIR or the installed tree's, heliflex/data_dir.hpp). Each host resolves it
-// itself: the scenario travels in the run config, the files do not.
-std::string aircraft_file(const Scenario& s) {
-  const YamlFields top(s.root, s.file, scenario_schema());
-  const std::string name = top.text("aircraft");
-  const std::filesystem::path dir = data_path("aircraft");
-  for (const auto& p : {std::filesystem::path(name), dir / name})
-    if (std::filesystem::exists(p)) return p.string();
-  throw ConfigError(s.file, "aircraft",
-                    "'" + name + "' not found (looked as given and in " + dir.string() +
-                        "; HELIFLEX_DATA_DIR sets the data folder)");
-}
-
 rotor::RotorFidelity rotor_fidelity(const Scenario& s) {
   const YamlFields top(s.root, s.file, scenario_schema());
   rotor::RotorFidelity f;
@@ -187,15 +173,6 @@ airframe::AirframeState initial_airframe(const Scenario& s) {
     st.position = Eigen::Vector3d(0, 0, -f->number("altitude_m"));
   }
   return st;
-}
-
-Atmosphere flight_atmosphere(const Scenario& s) {
-  const YamlFields top(s.root, s.file, scenario_schema());
-  const auto f = top.optional_child("flight");
-  if (!f) return isa(0.0);
-  Atmosphere a = isa(f->number("altitude_m"), f->number("isa_temperature_offset_k"));
-  if (f->has("air_density_kg_m3")) a.density_kg_m3 = f->number("air_density_kg_m3");
-  return a;
 }
 
 rotor::RotorInstallation rotor_installation(const Scenario& s) {

@@ -8,7 +8,7 @@
 
 #include "heliflex/bo105_system.hpp"
 #include "heliflex/control_schedule.hpp"
-#include "heliflex/pilot_controls.hpp"
+#include "heliflex/control_travel.hpp"
 #include "heliflex/yaml_fields.hpp"
 
 namespace heliflex {

@@ -14,6 +14,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <optional>
 #include <string_view>
 #include <thread>
@@ -21,6 +22,7 @@
 #include "heliflex/build_id.hpp"
 #include "heliflex/dds/convert.hpp"
 #include "heliflex/dds/service_base.hpp"
+#include "heliflex/dds/topics.hpp"
 #include "heliflex/errors.hpp"
 #include "heliflex/record_cli.hpp"
 #include "heliflex/recorder.hpp"
@@ -28,6 +30,23 @@
 
 namespace heliflex::dds {
 namespace {
+
+// What the monitor keeps for one recorded topic (the topic list, heliflex/dds/topics.hpp): its
+// reader, the sample being taken, its rows and the last step recorded.
+template <class Topic>
+struct Recording {
+  Reader<typename Topic::idl_type, typename Topic::pubsub_type> reader;
+  typename Topic::idl_type msg;
+  std::vector<typename Topic::sample_type> rows;
+  long long last = -1;
+};
+template <class Tuple>
+struct RecordingsOf;
+template <class... T>
+struct RecordingsOf<std::tuple<T...>> {
+  using type = std::tuple<Recording<T>...>;
+};
+using Recordings = RecordingsOf<std::remove_cv_t<decltype(kDataTopics)>>::type;
 
 class Monitor {
  public:
@@ -45,20 +64,17 @@ class Monitor {
         peers_(node_),
         config_r_(node_, topic::kRunConfig, QosClass::kState),
         summary_r_(node_, topic::kRunSummary, QosClass::kState),
-        controls_r_(node_, topic::kControlInputs, QosClass::kData, best_effort_),
-        airframe_r_(node_, topic::kAirframeState, QosClass::kData, best_effort_),
-        loads_r_(node_, topic::kRotorLoads, QosClass::kData, best_effort_),
-        rotor_state_r_(node_, topic::kRotorState, QosClass::kData, best_effort_),
-        blade_r_(node_, topic::kBladeLoads, QosClass::kData, best_effort_),
         trim_point_r_(node_, topic::kTrimPoint, QosClass::kTrim),
         trim_eval_r_(node_, topic::kTrimEvaluation, QosClass::kTrim),
         trim_result_r_(node_, topic::kTrimResult, QosClass::kState) {
+    for_each_recording([&](auto& r, const auto& topic) {
+      r.reader = {node_, topic.topic, QosClass::kData, best_effort_};
+    });
     for (fdds::Condition* c :
          {&peers_.condition(), &config_r_.condition(), &summary_r_.condition(),
-          &controls_r_.condition(), &airframe_r_.condition(), &loads_r_.condition(),
-          &rotor_state_r_.condition(), &blade_r_.condition(), &trim_point_r_.condition(),
-          &trim_eval_r_.condition(), &trim_result_r_.condition()})
+          &trim_point_r_.condition(), &trim_eval_r_.condition(), &trim_result_r_.condition()})
       ws_.attach_condition(*c);
+    for_each_recording([&](auto& r, const auto&) { ws_.attach_condition(r.reader.condition()); });
   }
 
   ~Monitor() {
@@ -133,17 +149,12 @@ class Monitor {
         const long long last = config_.first_step() + summary_->steps() - 1;
         while (SteadyClock::now() < until) {
           drain_all();
-          if (ok && last_airframe_ >= last + 1 && last_step_ >= last && last_loads_ >= last &&
-              last_rotor_state_ >= last && (last_blade_ < 0 || last_blade_ >= last))
-            break;
+          if (ok && recorded_to(last).empty()) break;
           ws_.wait(active, eprosima::fastrtps::Duration_t(0, 20'000'000));
         }
-        if (ok && (last_airframe_ < last + 1 || last_step_ < last || last_loads_ < last ||
-                   last_rotor_state_ < last))
-          spdlog::warn(
-              "recording incomplete after the run: last steps controls {}, airframe "
-              "{}, rotor loads {}, rotor state {} of {}",
-              last_step_, last_airframe_, last_loads_, last_rotor_state_, last);
+        if (const std::string missing = recorded_to(last); ok && !missing.empty())
+          spdlog::warn("recording incomplete after the run (last step {}): last steps {}", last,
+                       missing);
         write_summary();
         print_status_line(true);
         rec_->flush();
@@ -177,18 +188,42 @@ class Monitor {
   }
 
  private:
+  // Calls f(recording, topic entry) for every recorded topic, in the list's order.
+  template <class F>
+  void for_each_recording(F&& f) {
+    std::apply(
+        [&](auto&... r) { std::apply([&](const auto&... t) { (f(r, t), ...); }, kDataTopics); },
+        recordings_);
+  }
+  template <class F>
+  void for_each_recording(F&& f) const {
+    std::apply(
+        [&](const auto&... r) {
+          std::apply([&](const auto&... t) { (f(r, t), ...); }, kDataTopics);
+        },
+        recordings_);
+  }
+
+  // The topics not yet recorded to the run's last step `last` (a topic written past it, the
+  // airframe's state, to its own last), e.g. "airframe_state 1999, rotor_loads 1998"; "" when
+  // all are. A topic the model writes only when it computes it (blade loads) counts once begun.
+  std::string recorded_to(long long last) const {
+    std::string out;
+    for_each_recording([&](const auto& r, const auto& t) {
+      const long long due = last + t.recorded.steps_past_last;
+      if (r.last < due && !(t.recorded.optional && r.last < 0))
+        out += fmt::format("{}{} {}", out.empty() ? "" : ", ", t.recorded.file, r.last);
+    });
+    return out;
+  }
+
   // Readers without a writer matched, e.g. "AirframeState reader 0 of 1"; "" when all have one.
   std::string unmatched_readers() const {
     std::string out;
-    const auto need = [&out](const char* topic, int matched) {
-      append_unmatched(out, endpoint_label(topic, Side::kReader).c_str(), matched,
-                       required_matches(topic, party::kMonitor, Side::kReader, RunShape{}));
-    };
-    need(topic::kControlInputs, controls_r_.matched());
-    need(topic::kAirframeState, airframe_r_.matched());
-    need(topic::kRotorLoads, loads_r_.matched());
-    need(topic::kRotorState, rotor_state_r_.matched());
-    need(topic::kBladeLoads, blade_r_.matched());
+    for_each_recording([&out](const auto& r, const auto& t) {
+      append_unmatched(out, endpoint_label(t.topic, Side::kReader).c_str(), r.reader.matched(),
+                       required_matches(t.topic, party::kMonitor, Side::kReader, RunShape{}));
+    });
     return out;
   }
 
@@ -305,59 +340,26 @@ class Monitor {
 
   void drain_all() {
     drain_status(true);
-    ControlSample c;
-    while (controls_r_.take(controls_msg_)) {
-      from_idl(controls_msg_, c);
-      if (keep(controls_msg_.run_id().c_str(), c.step, all_finite(c)) &&
-          first_time(c.step, last_step_)) {
-        rec_->controls(c);
-        last_step_ = std::max<long long>(last_step_, c.step);
+    for_each_recording([this](auto& r, const auto&) {
+      while (r.reader.take(r.msg)) {
+        // A blade-loads sample whose moment sequences do not match Nb x S converts to no rows.
+        const bool ok = rows_from_idl(r.msg, r.rows) &&
+                        std::all_of(r.rows.begin(), r.rows.end(),
+                                    [](const auto& row) { return fields_finite(row); });
+        if (keep(r.msg.run_id().c_str(), r.msg.step(), ok) && first_time(r.msg.step(), r.last)) {
+          for (const auto& row : r.rows) rec_->record(row);
+          r.last = std::max<long long>(r.last, r.msg.step());
+        }
       }
-    }
-    AirframeSample a;
-    while (airframe_r_.take(airframe_msg_)) {
-      from_idl(airframe_msg_, a);
-      if (keep(airframe_msg_.run_id().c_str(), a.step, all_finite(a)) &&
-          first_time(a.step, last_airframe_)) {
-        rec_->airframe(a);
-        last_airframe_ = std::max<long long>(last_airframe_, a.step);
-      }
-    }
-    RotorLoadsSample l;
-    while (loads_r_.take(loads_msg_)) {
-      from_idl(loads_msg_, l);
-      if (keep(loads_msg_.run_id().c_str(), l.step, all_finite(l)) &&
-          first_time(l.step, last_loads_)) {
-        rec_->rotor_loads(l);
-        last_loads_ = std::max<long long>(last_loads_, l.step);
-      }
-    }
-    RotorStateSample rs;
-    while (rotor_state_r_.take(rotor_state_msg_)) {
-      from_idl(rotor_state_msg_, rs);
-      if (keep(rotor_state_msg_.run_id(), rs.step, all_finite(rs)) &&
-          first_time(rs.step, last_rotor_state_)) {
-        rec_->rotor_state(rs);
-        last_rotor_state_ = std::max<long long>(last_rotor_state_, rs.step);
-      }
-    }
-    while (blade_r_.take(blade_msg_)) {
-      from_idl(blade_msg_, blades_);
-      // A sample whose moment sequences do not match Nb x S converts to no blades: rejected.
-      const bool blades_ok =
-          !blades_.empty() && std::all_of(blades_.begin(), blades_.end(),
-                                          [](const BladeLoadsSample& b) { return all_finite(b); });
-      if (keep(blade_msg_.run_id(), blade_msg_.step(), blades_ok) &&
-          first_time(blade_msg_.step(), last_blade_)) {
-        for (const auto& b : blades_) rec_->blade_loads(b);
-        last_blade_ = std::max<long long>(last_blade_, blade_msg_.step());
-      }
-    }
+    });
     drain_trim();
     // ServiceStatus.step of an observer: the last step of which every stepped topic is
     // recorded (the services stop flushing to it once it has the run's last step).
-    status_.set_step(std::min({last_step_, last_airframe_ - 1, last_loads_, last_rotor_state_}),
-                     0.0);
+    long long recorded = std::numeric_limits<long long>::max();
+    for_each_recording([&recorded](const auto& r, const auto& t) {
+      if (!t.recorded.optional) recorded = std::min(recorded, r.last - t.recorded.steps_past_last);
+    });
+    status_.set_step(recorded, 0.0);
     heliflex::RunSummary s;
     while (summary_r_.take(s))
       if (s.run_id() == run_id_) summary_ = s;
@@ -448,7 +450,8 @@ class Monitor {
     if (const PeerInfo* sup = peers_.find("supervisor"); sup && sup->lag_ms != 0)
       margin = fmt::format(" real-time margin {:+.2f} ms", -sup->lag_ms);
     const std::string lost = lost_samples();
-    spdlog::info("run {} step {}/{}{}{} observers {}{}", run_id_, last_step_ + 1, n_steps_, margin,
+    spdlog::info("run {} step {}/{}{}{} observers {}{}", run_id_,
+                 std::get<recorded_index<ControlSample>>(recordings_).last + 1, n_steps_, margin,
                  services, peers_.observers_in(1.0, run_id_), lost.empty() ? "" : " lost " + lost);
   }
 
@@ -456,14 +459,11 @@ class Monitor {
   // the writer's 4096-sample history moved past them before a repair got through; a best-effort
   // reader: any gap), "" when none.
   std::string lost_samples() const {
-    const std::pair<const char*, long long> counts[] = {{"ControlInputs", controls_r_.lost()},
-                                                        {"AirframeState", airframe_r_.lost()},
-                                                        {"RotorLoads", loads_r_.lost()},
-                                                        {"RotorState", rotor_state_r_.lost()},
-                                                        {"BladeLoads", blade_r_.lost()}};
     std::string out;
-    for (const auto& [topic, n] : counts)
-      if (n > 0) out += fmt::format("{}{} {}", out.empty() ? "" : ", ", topic, n);
+    for_each_recording([&out](const auto& r, const auto& t) {
+      if (const long long n = r.reader.lost(); n > 0)
+        out += fmt::format("{}{} {}", out.empty() ? "" : ", ", t.recorded.idl, n);
+    });
     return out;
   }
 
@@ -491,11 +491,7 @@ class Monitor {
   PeerTracker peers_;
   Reader<heliflex::RunConfig, heliflex::RunConfigPubSubType> config_r_;
   Reader<heliflex::RunSummary, heliflex::RunSummaryPubSubType> summary_r_;
-  Reader<heliflex::ControlInputs, heliflex::ControlInputsPubSubType> controls_r_;
-  Reader<heliflex::AirframeState, heliflex::AirframeStatePubSubType> airframe_r_;
-  Reader<heliflex::RotorLoads, heliflex::RotorLoadsPubSubType> loads_r_;
-  Reader<heliflex::RotorState, heliflex::RotorStatePubSubType> rotor_state_r_;
-  Reader<heliflex::BladeLoads, heliflex::BladeLoadsPubSubType> blade_r_;
+  Recordings recordings_;  // by the topic list's order
   fdds::WaitSet ws_;
   heliflex::RunConfig config_;
   std::string run_id_;
@@ -506,18 +502,11 @@ class Monitor {
   bool warned_unmatched_ = false;                // the not-matched warning is given once
   SteadyClock::time_point config_time_{};
   double liveliness_s_ = 1.0;
-  unsigned long long repeated_ = 0;         // samples of steps recorded already (first_time)
-  long long n_steps_ = 0, last_step_ = -1;  // last_step_: controls
-  long long last_airframe_ = -1, last_loads_ = -1, last_rotor_state_ = -1, last_blade_ = -1;
+  unsigned long long repeated_ = 0;  // samples of steps recorded already (first_time)
+  long long n_steps_ = 0;
   unsigned long long rejected_ = 0;
   std::map<std::string, std::pair<heliflex::ServiceState, long long>> last_recorded_;
   SteadyClock::time_point last_line_{};
-  heliflex::ControlInputs controls_msg_;
-  heliflex::AirframeState airframe_msg_;
-  heliflex::RotorLoads loads_msg_;
-  heliflex::RotorState rotor_state_msg_;
-  heliflex::BladeLoads blade_msg_;
-  std::vector<BladeLoadsSample> blades_;
   Reader<heliflex::TrimPoint, heliflex::TrimPointPubSubType> trim_point_r_;
   Reader<heliflex::TrimEvaluation, heliflex::TrimEvaluationPubSubType> trim_eval_r_;
   Reader<heliflex::TrimResult, heliflex::TrimResultPubSubType> trim_result_r_;

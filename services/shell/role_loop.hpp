@@ -19,6 +19,7 @@
 #include "heliflex/dds/role_service.hpp"
 #include "heliflex/dds/service_base.hpp"
 #include "heliflex/dds/topology.hpp"
+#include "heliflex/dds/trim_convert.hpp"
 #include "heliflex/errors.hpp"
 #include "heliflex/models.hpp"
 #include "step_ports.hpp"

@@ -16,7 +16,7 @@
 #include "heliflex/dds/convert.hpp"
 #include "heliflex/dds/service_base.hpp"
 #include "heliflex/errors.hpp"
-#include "heliflex/pilot_controls.hpp"
+#include "heliflex/control_travel.hpp"
 #include "heliflex/stick.hpp"
 #include "heliflex/stick_device.hpp"
 

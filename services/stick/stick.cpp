@@ -6,7 +6,7 @@
 #include <fstream>
 
 #include "heliflex/errors.hpp"
-#include "heliflex/pilot_controls.hpp"
+#include "heliflex/control_travel.hpp"
 #include "heliflex/recorder.hpp"
 #include "heliflex/yaml_fields.hpp"
 

@@ -17,7 +17,7 @@
 #include "heliflex/bo105_system.hpp"
 #include "heliflex/build_id.hpp"
 #include "heliflex/config_check.hpp"
-#include "heliflex/dds/convert.hpp"
+#include "heliflex/dds/trim_convert.hpp"
 #include "heliflex/dds/service_base.hpp"
 #include "heliflex/errors.hpp"
 #include "heliflex/report.hpp"

@@ -25,7 +25,6 @@
 #include <tuple>
 #include <vector>
 
-#include "heliflex/bo105_system.hpp"
 #include "heliflex/control_schedule.hpp"
 #include "heliflex/dds/convert.hpp"
 #include "heliflex/errors.hpp"
@@ -347,13 +346,8 @@ class LiveView {
       if (sum.run_id() == run_id_) finished_ = sum.status();
     heliflex::TrimResult trim;
     while (trim_r_.take(trim))
-      if (trim.run_id() == run_id_ && trim.converged() && reference_.trim) {
-        const TrimSolution t = from_idl(trim);
-        reference_.trim->theta0 = t.controls[0];
-        reference_.trim->theta1s = t.controls[1];
-        reference_.trim->theta1c = t.controls[2];
-        reference_.trim->theta0tr = t.controls[3];
-      }
+      if (trim.run_id() == run_id_ && trim.converged() && reference_.trim)
+        trimmed_controls(trim, *reference_.trim);
     // A pilot's input counts while fresh (a stick that stopped is no longer shown as flying).
     heliflex::PilotInput pilot;
     while (pilot_r_.take(pilot)) {

@@ -16,7 +16,7 @@ set(SAN -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined -g -
 # The parsers under test, compiled with the sanitizers and coverage instrumentation.
 add_library(parsers STATIC
   ${SRC}/common/yaml_fields.cpp ${SRC}/common/schema.cpp ${SRC}/common/config_schemas.cpp
-  ${SRC}/common/scenario.cpp ${SRC}/common/control_schedule.cpp
+  ${SRC}/common/scenario.cpp ${SRC}/common/control_schedule.cpp ${SRC}/common/data_dir.cpp ${SRC}/common/atmosphere.cpp
   ${SRC}/services/models/two_mass.cpp
   ${SRC}/services/rotor/model/blade.cpp ${SRC}/services/rotor/model/airfoil_table.cpp
   ${SRC}/services/airframe/model/aircraft_file.cpp ${SRC}/services/airframe/model/airframe.cpp)
@@ -24,7 +24,7 @@ target_compile_options(parsers PRIVATE -fsanitize=fuzzer-no-link,address,undefin
   -fno-sanitize-recover=undefined -g -O1)
 target_include_directories(parsers PUBLIC ${SRC}/common ${SRC}/services/models ${SRC}/services/rotor/model
   ${SRC}/services/airframe/model)
-target_link_libraries(parsers PUBLIC yaml-cpp spdlog::spdlog Eigen3::Eigen nlohmann_json::nlohmann_json)
+target_link_libraries(parsers PUBLIC yaml-cpp spdlog::spdlog Eigen3::Eigen nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS})
 foreach(t scenario blade aircraft c81)
   add_executable(fuzz_${t} fuzz_target.cpp)
   string(TOUPPER ${t} T)

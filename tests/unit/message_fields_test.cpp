@@ -1,15 +1,20 @@
 // The one field list of each recorded message (heliflex/message_fields.hpp): the CSV columns it
 // gives are the recording format's (a public contract), every field of the list survives the
-// IDL conversions written out in services/shell/convert.cpp and a CSV row, and the finiteness
-// check of a received sample sees every value.
+// IDL conversions made from it (heliflex/dds/convert.hpp) and a CSV row, and the finiteness
+// check of a received sample sees every value. The topic list (heliflex/topic_list.hpp) gives
+// every recorded topic its route, its repair twin if it is a step input, and its file.
 #include "heliflex/message_fields.hpp"
 
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <bit>
 #include <limits>
+#include <set>
+#include <string>
 
 #include "heliflex/dds/convert.hpp"
+#include "heliflex/dds/topics.hpp"
 #include "heliflex/messages.hpp"
 
 namespace heliflex {
@@ -90,6 +95,48 @@ TEST(MessageFields, EveryFieldSurvivesTheIdlConversionsAndACsvRow) {
   expect_round_trips<AirframeSample, heliflex::AirframeState>();
   expect_round_trips<RotorLoadsSample, heliflex::RotorLoads>();
   expect_round_trips<RotorStateSample, heliflex::RotorState>(sized_rotor_state());
+}
+
+// Every entry of the topic list: its row in the topic table (the lockstep's data QoS, written by
+// one party, read by the monitors besides its readers), its repair twin exactly when it is a
+// step input (written by its writer, read by its readers among the services), a file of its own,
+// and, for a message whose field list pairs with its IDL type, the round trip of every field.
+TEST(TopicList, EveryRecordedTopicHasItsRouteRepairTwinFileAndConversion) {
+  std::set<std::string> files;
+  int step_inputs = 0;
+  dds::for_each_data_topic([&](const auto& t) {
+    using Topic = std::remove_cvref_t<decltype(t)>;
+    using S = typename Topic::sample_type;
+    using M = typename Topic::idl_type;
+    SCOPED_TRACE(t.topic);
+    EXPECT_EQ(std::string(t.topic), std::string("heliflex/") + t.recorded.idl);
+    EXPECT_EQ(Topic::index, recorded_index<S>);
+    EXPECT_STREQ(kRecordedTopics[Topic::index].file, t.recorded.file);
+    EXPECT_TRUE(files.insert(t.recorded.file).second) << "two topics record to one file";
+    const dds::TopicRoute* r = dds::detail::find_route(t.topic);
+    ASSERT_NE(r, nullptr);
+    EXPECT_EQ(r->qos, dds::QosClass::kData);
+    EXPECT_STREQ(r->type, t.recorded.idl);
+    EXPECT_TRUE(r->readers & dds::party::kMonitor);
+    EXPECT_EQ(std::popcount(r->writers), 1);
+    if (r->repair) {
+      ++step_inputs;
+      EXPECT_EQ(std::string(r->repair), std::string("heliflex/repair/") + t.recorded.idl);
+      const dds::TopicRoute* twin = dds::detail::find_route(r->repair);
+      ASSERT_NE(twin, nullptr);
+      EXPECT_EQ(twin->qos, dds::QosClass::kRepair);
+      EXPECT_EQ(twin->writers, r->writers);
+      EXPECT_EQ(twin->readers, r->readers & dds::party::kServices);
+    }
+    if constexpr (dds::PairsWith<S, M>) {
+      if constexpr (std::is_same_v<S, RotorStateSample>)
+        expect_round_trips<S, M>(sized_rotor_state());
+      else
+        expect_round_trips<S, M>();
+    }
+  });
+  EXPECT_EQ(files.size(), kRecordedTopicCount);
+  EXPECT_EQ(step_inputs, 3);  // controls, airframe state, rotor loads
 }
 
 // One BladeLoads sample carries every blade of a step, with their step, time and radii once.

@@ -249,7 +249,7 @@ TEST(ReplayControls, ARecordedControlsCsvIsReadBackBitForBit) {
       c.theta1c = 1.0 / (k + 3.0);
       c.theta0tr = std::numbers::pi / (k + 11.0);
       c.aux[2] = 1e-300 * k;
-      rec.controls(c);
+      rec.record(c);
       flown.push_back(c);
     }
   }

@@ -28,18 +28,18 @@ void record_some(Recorder& r) {
     const double t = 0.002 * static_cast<double>(k);
     ControlSample c;
     c.step = k, c.t = t, c.theta0 = 0.1 + 1e-3 * std::sin(t), c.aux[2] = -1.0 / 3.0;
-    r.controls(c);
+    r.record(c);
     AirframeSample a;
     a.step = k + 1, a.t = t + 0.002, a.velocity = {40.0, 1e-17, -2.5}, a.euler = {0.1, -0.2, t};
-    r.airframe(a);
+    r.record(a);
     RotorLoadsSample l;
     l.step = k, l.t = t, l.thrust = 21000 + t, l.power = 2.3e5;
-    r.rotor_loads(l);
+    r.record(l);
     RotorStateSample s;
     s.step = k, s.t = t, s.azimuth = std::fmod(44.4 * t, 6.283185307179586);
     s.inflow_states = {0.05, 1e-300, -0.01};
     s.modal_states = {1, 2, 3, 4, 5, 6};
-    r.rotor_state(s);
+    r.record(s);
     for (int b = 1; b <= 4; ++b) {
       BladeLoadsSample bl;
       bl.step = k, bl.t = t, bl.blade = b, bl.azimuth = 1.5 * b;
@@ -47,7 +47,7 @@ void record_some(Recorder& r) {
       bl.flap_moment = {1000.0 * b, -3.0};
       bl.lag_moment = {2.0, 2.5};
       bl.torsion_moment = {-0.125, 7e9};
-      r.blade_loads(bl);
+      r.record(bl);
     }
   }
 }
@@ -59,8 +59,8 @@ TEST(Recorder, Hdf5ConvertsToTheCsvRecordingByteForByte) {
   const auto dir = std::filesystem::temp_directory_path() / "heliflex-recorder-test";
   std::filesystem::remove_all(dir);
   RecordRates rates;
-  rates.rotor_state = 3;
-  rates.blade_loads = 7;
+  parse_record_rate("rotor_state=every:3", "--record", rates);
+  parse_record_rate("blade_loads=every:7", "--record", rates);
   {
     Recorder csv((dir / "csv").string(), rates);
     record_some(csv);

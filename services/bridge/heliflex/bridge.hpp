@@ -13,7 +13,7 @@
 #include "heliflex/dis.hpp"
 #include "heliflex/fg_net_fdm.hpp"
 #include "heliflex/messages.hpp"
-#include "heliflex/pilot_controls.hpp"
+#include "heliflex/control_travel.hpp"
 #include "heliflex/scenario.hpp"
 
 namespace heliflex::dds {

@@ -10,19 +10,14 @@
 
 namespace heliflex {
 
-// The scenario's `aircraft` file, resolved as given or in data_path("aircraft").
-std::string aircraft_file(const Scenario& s);
+// (The scenario's `aircraft` file: aircraft_file, heliflex/scenario.hpp.)
 // The `fidelity` section (options this build lacks are refused by name).
 rotor::RotorFidelity rotor_fidelity(const Scenario& s);
 // The `flight` section's flight-path velocity (speed, climb angle, sideslip) in earth axes, m/s.
 Eigen::Vector3d flight_path_velocity(const Scenario& s);
 // The `flight` section as an initial airframe state.
 airframe::AirframeState initial_airframe(const Scenario& s);
-// The flight's air: the ISA at flight.altitude_m (default 0) with flight.isa_temperature_offset_k
-// (default 0); flight.air_density_kg_m3, when given, replaces the density (the speed of sound
-// stays the ISA temperature's). One atmosphere for the whole run: the density does not follow
-// the aircraft's height as it climbs or descends (an approximation: 0.1 % per 10 m).
-Atmosphere flight_atmosphere(const Scenario& s);
+// (The flight's air: flight_atmosphere, heliflex/scenario.hpp.)
 // The aircraft file's main rotor, and its airframe (fuselage, stabilisers, tail rotor), in the
 // flight's air.
 rotor::RotorInstallation rotor_installation(const Scenario& s);

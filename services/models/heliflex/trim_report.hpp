@@ -19,7 +19,7 @@ inline double derivative(const Derivatives& d, const Table1Row& r) {
   return r.control ? d.B(r.row, r.col) : d.A(r.row, r.col);
 }
 // A control derivative as Table 1 gives it: per % of full travel, in the table's sense of a
-// positive input (table1_rad_per_percent, pilot_controls.hpp); the state rows as derivative().
+// positive input (table1_rad_per_percent, control_travel.hpp); the state rows as derivative().
 inline double table1_value(const Derivatives& d, const Table1Row& r,
                            const std::array<double, 4>& rad_per_percent) {
   return r.control ? d.B(r.row, r.col) * rad_per_percent[static_cast<std::size_t>(r.col)]

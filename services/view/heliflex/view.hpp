@@ -9,7 +9,7 @@
 
 #include "heliflex/dds/service_base.hpp"
 #include "heliflex/messages.hpp"
-#include "heliflex/pilot_controls.hpp"
+#include "heliflex/control_travel.hpp"
 #include "heliflex/scenario.hpp"
 
 namespace heliflex::dds {

@@ -1,12 +1,16 @@
 // The public topics (idl/README.md "Topics and QoS"): their names, QoS classes, and who writes
-// and reads each, in one table. deploy/security/make-certs.sh's permissions and the topic table
-// of idl/README.md are checked against it (tests/unit/topology_test.cpp fails when they
-// disagree), and the processes derive from it the matches each endpoint waits for
-// (required_matches).
+// and reads each, in one table. Its rows for the recorded lockstep topics and their repair twins
+// are expanded from the topic list (heliflex/topic_list.hpp); the others are written here.
+// deploy/security/make-certs.sh's permissions and the topic table of idl/README.md are checked
+// against it (tests/unit/topology_test.cpp fails when they disagree), and the processes derive from
+// it the matches each endpoint waits for (required_matches).
 #pragma once
 
+#include <array>
 #include <string>
 #include <string_view>
+
+#include "heliflex/topic_list.hpp"
 
 namespace heliflex::dds {
 
@@ -74,8 +78,10 @@ struct TopicRoute {
 };
 
 // Who writes and reads what. A monitor reads every topic of the run but the checkpoint parts,
-// the step-input repairs and re-requests; it writes only its own status.
-inline constexpr TopicRoute kTopology[] = {
+// the step-input repairs and re-requests; it writes only its own status. The recorded topics'
+// rows (the topic list) come first, then their repair twins, then the rest.
+namespace detail {
+inline constexpr TopicRoute kOtherRoutes[] = {
     {topic::kRunConfig, "RunConfig", QosClass::kState, party::kSupervisor,
      party::kServices | party::kMonitor},
     {topic::kServiceStatus, "ServiceStatus", QosClass::kState,
@@ -85,22 +91,8 @@ inline constexpr TopicRoute kTopology[] = {
      party::kServices | party::kMonitor},
     {topic::kPilotInput, "PilotInput", QosClass::kPilot, party::kPilot,
      party::kControls | party::kMonitor},
-    {topic::kControlInputs, "ControlInputs", QosClass::kData, party::kControls,
-     party::kRotor | party::kAirframe | party::kMonitor, topic::kRepairControlInputs},
-    {topic::kAirframeState, "AirframeState", QosClass::kData, party::kAirframe,
-     party::kSupervisor | party::kRotor | party::kControls | party::kMonitor,
-     topic::kRepairAirframeState},
-    {topic::kRotorLoads, "RotorLoads", QosClass::kData, party::kRotor,
-     party::kAirframe | party::kMonitor, topic::kRepairRotorLoads},
-    {topic::kRotorState, "RotorState", QosClass::kData, party::kRotor, party::kMonitor},
-    {topic::kBladeLoads, "BladeLoads", QosClass::kData, party::kRotor, party::kMonitor},
     {topic::kStepInputRequest, "StepInputRequest", QosClass::kRepair, party::kServices,
      party::kServices},
-    {topic::kRepairControlInputs, "ControlInputs", QosClass::kRepair, party::kControls,
-     party::kRotor | party::kAirframe},
-    {topic::kRepairAirframeState, "AirframeState", QosClass::kRepair, party::kAirframe,
-     party::kRotor | party::kControls},
-    {topic::kRepairRotorLoads, "RotorLoads", QosClass::kRepair, party::kRotor, party::kAirframe},
     {topic::kTrimPoint, "TrimPoint", QosClass::kTrim, party::kSupervisor,
      party::kRotor | party::kAirframe | party::kMonitor},
     {topic::kTrimEvaluation, "TrimEvaluation", QosClass::kTrim, party::kRotor | party::kAirframe,
@@ -111,6 +103,43 @@ inline constexpr TopicRoute kTopology[] = {
     {topic::kModelState, "ModelState", QosClass::kTrim, party::kServices, party::kSupervisor},
     {topic::kResumeState, "ModelState", QosClass::kTrim, party::kSupervisor, party::kServices},
 };
+// A recorded topic's route: its writer, its readers and the monitors; a step input names its
+// repair twin.
+#define HELIFLEX_RECORDED_ROUTE_(Idl, Sample, file, writer, readers, step_input, past, opt) \
+  TopicRoute{"heliflex/" #Idl,                                                              \
+             #Idl,                                                                          \
+             QosClass::kData,                                                               \
+             [] {                                                                           \
+               using namespace party;                                                       \
+               return writer;                                                               \
+             }(),                                                                           \
+             [] {                                                                           \
+               using namespace party;                                                       \
+               return (readers) | kMonitor;                                                 \
+             }(),                                                                           \
+             (step_input) ? "heliflex/repair/" #Idl : nullptr},
+inline constexpr TopicRoute kRecordedRoutes[] = {
+    HELIFLEX_RECORDED_TOPICS(HELIFLEX_RECORDED_ROUTE_)};
+#undef HELIFLEX_RECORDED_ROUTE_
+inline constexpr std::size_t kRepairCount = [] {
+  std::size_t n = 0;
+  for (const auto& r : kRecordedRoutes) n += r.repair != nullptr;
+  return n;
+}();
+// The table: the recorded topics, their repair twins (same type, reliable, written only on
+// request by the topic's writers, read by its readers among the services), the rest.
+constexpr auto build_topology() {
+  std::array<TopicRoute, std::size(kRecordedRoutes) + kRepairCount + std::size(kOtherRoutes)> t{};
+  std::size_t i = 0;
+  for (const auto& r : kRecordedRoutes) t[i++] = r;
+  for (const auto& r : kRecordedRoutes)
+    if (r.repair)
+      t[i++] = {r.repair, r.type, QosClass::kRepair, r.writers, r.readers & party::kServices};
+  for (const auto& r : kOtherRoutes) t[i++] = r;
+  return t;
+}
+}  // namespace detail
+inline constexpr auto kTopology = detail::build_topology();
 
 // What a run's configuration switches on: which of kTopology's conditional edges exist in it.
 struct RunShape {
@@ -132,6 +161,15 @@ constexpr const TopicRoute* find_route(std::string_view topic) {
   return nullptr;
 }
 }  // namespace detail
+
+// Every topic name of the contract has its row, and the recorded topics' rows have the names
+// their constants give.
+static_assert(detail::find_route(topic::kControlInputs) &&
+              detail::find_route(topic::kAirframeState) && detail::find_route(topic::kRotorLoads) &&
+              detail::find_route(topic::kRotorState) && detail::find_route(topic::kBladeLoads) &&
+              detail::find_route(topic::kRepairControlInputs) &&
+              detail::find_route(topic::kRepairAirframeState) &&
+              detail::find_route(topic::kRepairRotorLoads));
 
 // Whether `party` has its endpoint on `topic` (as writer or reader) in a run of this shape: the
 // table's edges less those a run switches off. The trim's topics exist when the run trims,

@@ -15,10 +15,7 @@ struct RecordCli {
   std::string format = "csv";
 
   void add(CLI::App& app) {
-    app.add_option("--record", record,
-                   "TOPIC=every:N: record only every N-th step of a topic (controls, "
-                   "airframe_state, rotor_loads, rotor_state, blade_loads); repeatable, default "
-                   "every step");
+    app.add_option("--record", record, record_rate_help());
     app.add_option("--format", format,
                    "csv (a file per topic) or hdf5 (recording.h5; heliflex-report --to-csv "
                    "converts)")
