@@ -3,6 +3,8 @@
 // readers/writers, and conversion between the plain model structs and the IDL types.
 #pragma once
 
+#include <algorithm>
+#include <cstring>
 #include <fastdds/dds/core/condition/WaitSet.hpp>
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
@@ -123,20 +125,28 @@ class Node {
   std::vector<std::unique_ptr<MatchTracker>> trackers_;
 };
 
-// A generated PubSubType whose getKey may be called from several threads at once. fastddsgen's
-// getKey works in buffers of the type object (m_keyBuffer, m_md5), and a participant registers
-// one type object per type name, which its writers and readers of that type then share: a write
-// (computing its sample's instance) and a received sample (Fast DDS computes the instance when
-// the sample carries no key hash) at the same moment can give a sample the wrong instance. Seen:
-// an airframe's first ServiceStatus (STARTING, no run) kept under an instance of its own in the
-// writer's TRANSIENT_LOCAL history, delivered seconds later to the next run's supervisor as a
-// second airframe (netns.link-down, 2026-12-16).
+// A generated PubSubType whose getKey gives one instance per key, from any thread. fastddsgen's
+// getKey (Fast DDS 2.9.1) serialises the key into a buffer of the type object (m_keyBuffer) and
+// hashes it (MD5) with its alignment padding, which fast-cdr skips without writing: the padding
+// keeps the bytes of the key serialised before. A participant registers one type object per type
+// name, which its writers and readers share, and a reader computes the key of every sample it
+// receives (a writer sends the key hash only to readers that expect inline QoS). So after a
+// sample of another key the same key hashed differently: a ServiceStatus writer's own samples
+// went under a new instance now and then, its KEEP_LAST history kept one sample per instance,
+// and every heartbeat carried a GAP over the holes between them (sequence numbers 2 to N, N
+// growing with the run), which Fast DDS's readers walk number by number: a paced run fell
+// further behind every minute (docs/DESIGN.md §3). Readers filed samples of one service under
+// several instances. Here the buffer is zeroed before each key (so the padding is always 0, the
+// hash fastddsgen's own with a fresh type object), and getKey is serialised.
 template <class PST>
 class KeySafe : public PST {
  public:
   bool getKey(void* data, eprosima::fastrtps::rtps::InstanceHandle_t* handle,
               bool force_md5 = false) override {
     std::lock_guard<std::mutex> lk(mu_);
+    using Data = typename PST::type;
+    std::memset(this->m_keyBuffer, 0,
+                std::max<std::size_t>(Data::getKeyMaxCdrSerializedSize(), 16));
     return PST::getKey(data, handle, force_md5);
   }
 
