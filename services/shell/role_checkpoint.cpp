@@ -108,10 +108,11 @@ void RoleLoop::wait_for_restarted_readers() {
       const unsigned them = role_party(other);
       const auto* p = them == me ? nullptr : peers_.newest_participant(role_name(other));
       if (!p) continue;
-      const auto reaches = [&](const auto& port) {
-        return !port || !takes_part(port->topic, them, Side::kReader, shape_) || port->reaches(*p);
-      };
-      if (!reaches(controls_out_) || !reaches(airframe_out_) || !reaches(loads_out_)) return false;
+      bool all = true;
+      for_each_step_output([&](const auto& port) {
+        all = all && (!takes_part(port.topic, them, Side::kReader, shape_) || port.reaches(*p));
+      });
+      if (!all) return false;
     }
     return true;
   };
@@ -141,16 +142,11 @@ std::optional<int> RoleLoop::take_rollback() {
     if (const auto rc = load_part(m)) return *rc;
     const std::int64_t k = m.step();
     drain_inputs();
-    auto reset = [](auto& port) {
+    for_each_input([](auto& port) {
       port.ring.clear();
       port.latest = port.requested_step = port.blocked_step = -1;
-    };
-    if (controls_in_) reset(*controls_in_);
-    if (airframe_in_) reset(*airframe_in_);
-    if (loads_in_) reset(*loads_in_);
-    if (controls_out_) controls_out_->history.clear();
-    if (airframe_out_) airframe_out_->history.clear();
-    if (loads_out_) loads_out_->history.clear();
+    });
+    for_each_step_output([](auto& port) { port.history.clear(); });
     spdlog::warn("rolled back from step {} to step {} (restart {})", next_k_, k, restarts_ + 1);
     wait_for_restarted_readers();
     next_k_ = k;

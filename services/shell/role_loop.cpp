@@ -34,31 +34,21 @@ RoleLoop::RoleLoop(Role role, const CommonCli& cli, double wait_config_s, FaultD
   const auto has = [&](const char* topic, Side side) {
     return takes_part(topic, role_party(role_), side, base);
   };
-  // The step inputs (TopicRoute::repair): a port with its repair twin on each side this role
-  // takes; every consumer of a step input re-requests it, every producer answers re-requests.
-  const auto step_input = [&](const char* topic, Side side) {
-    return repair_of(topic) != nullptr && has(topic, side);
-  };
-  if (step_input(topic::kControlInputs, Side::kWriter))
-    controls_out_.emplace(node_, topic::kControlInputs);
-  if (step_input(topic::kControlInputs, Side::kReader))
-    add_input(controls_in_, topic::kControlInputs);
+  // The recorded topics (the topic list): an output port for each this role writes, an input
+  // port for each step input it reads. A step input (TopicRoute::repair) has its repair twin on
+  // each side: every consumer re-requests it, every producer answers re-requests.
+  for_each_list_index([&]<std::size_t I>() {
+    using P = ListPorts<I>;
+    if (has(P::topic, Side::kWriter)) std::get<I>(outputs_).emplace(node_, P::topic);
+    if constexpr (P::step_input)
+      if (has(P::topic, Side::kReader)) add_input(std::get<I>(inputs_), P::topic);
+  });
   if (has(topic::kStepInputRequest, Side::kWriter))
     request_w_.emplace(node_, topic::kStepInputRequest, QosClass::kRepair);
   if (has(topic::kStepInputRequest, Side::kReader)) {
     request_r_.emplace(node_, topic::kStepInputRequest, QosClass::kRepair);
     run_conditions_.push_back(&request_r_->condition());
   }
-  if (step_input(topic::kRotorLoads, Side::kWriter)) loads_out_.emplace(node_, topic::kRotorLoads);
-  if (has(topic::kRotorState, Side::kWriter))
-    rotor_state_w_.emplace(node_, topic::kRotorState, QosClass::kData);
-  if (has(topic::kBladeLoads, Side::kWriter))
-    blade_w_.emplace(node_, topic::kBladeLoads, QosClass::kData);
-  if (step_input(topic::kAirframeState, Side::kReader))
-    add_input(airframe_in_, topic::kAirframeState);
-  if (step_input(topic::kAirframeState, Side::kWriter))
-    airframe_out_.emplace(node_, topic::kAirframeState);
-  if (step_input(topic::kRotorLoads, Side::kReader)) add_input(loads_in_, topic::kRotorLoads);
   // Trim (docs/DESIGN.md §4): rotor and airframe answer held evaluations; the airframe
   // takes the rotor's answer; every service flies from the trim result.
   if (has(topic::kTrimResult, Side::kReader)) {
@@ -91,10 +81,14 @@ void RoleLoop::add_run_endpoints() {
     pilot_r_.emplace(node_, topic::kPilotInput, QosClass::kPilot);
     status_.set_note(kNoPilotYet);
   }
-  // SCAS: the controls of step k wait for the airframe state of step k, and ask for it again
-  // when it is lost, like the rotor.
-  if (has(topic::kAirframeState, Side::kReader) && !airframe_in_)
-    add_input(airframe_in_, topic::kAirframeState);
+  // A step input of the run's shape (SCAS: the controls of step k wait for the airframe state of
+  // step k, and ask for it again when it is lost, like the rotor).
+  for_each_list_index([&]<std::size_t I>() {
+    using P = ListPorts<I>;
+    if constexpr (P::step_input)
+      if (has(P::topic, Side::kReader) && !std::get<I>(inputs_))
+        add_input(std::get<I>(inputs_), P::topic);
+  });
   if (has(topic::kStepInputRequest, Side::kWriter) && !request_w_)
     request_w_.emplace(node_, topic::kStepInputRequest, QosClass::kRepair);
 }
@@ -269,20 +263,16 @@ std::string RoleLoop::unmatched_endpoints() const {
   if (trim_eval_r_) need(topic::kTrimEvaluation, Side::kReader, trim_eval_r_->matched());
   need(topic::kStepInputRequest, Side::kReader, request_r_->matched());
   if (request_w_) need(topic::kStepInputRequest, Side::kWriter, request_w_->matched());
-  // A step input and its repair twin (the port's primary endpoint and its repair endpoint).
-  const auto stepped = [&](const auto& port, Side side) {
-    if (!port) return;
-    need(port->topic, side, port->matched());
-    need(repair_of(port->topic), side, port->repair.matched());
+  // The recorded topics' ports: a step input's primary endpoint and its repair twin.
+  const auto port_needs = [&](Side side) {
+    return [&, side](const auto& port) {
+      need(port.topic, side, port.matched());
+      if constexpr (requires { port.repair; })
+        need(repair_of(port.topic), side, port.repair.matched());
+    };
   };
-  stepped(controls_out_, Side::kWriter);
-  stepped(controls_in_, Side::kReader);
-  stepped(airframe_out_, Side::kWriter);
-  stepped(airframe_in_, Side::kReader);
-  stepped(loads_out_, Side::kWriter);
-  stepped(loads_in_, Side::kReader);
-  if (rotor_state_w_) need(topic::kRotorState, Side::kWriter, rotor_state_w_->matched());
-  if (blade_w_) need(topic::kBladeLoads, Side::kWriter, blade_w_->matched());
+  for_each_output(port_needs(Side::kWriter));
+  for_each_input(port_needs(Side::kReader));
   return out;
 }
 

@@ -52,6 +52,57 @@ class RoleLoop {
     ws_.attach_condition(port->reader.condition());
     ws_.attach_condition(port->repair.condition());
   }
+  // The step input or output slot of a recorded message's topic (empty if this role has none).
+  template <class S>
+  auto& in() {
+    return std::get<recorded_index<S>>(inputs_);
+  }
+  template <class S>
+  auto& out() {
+    return std::get<recorded_index<S>>(outputs_);
+  }
+  // Calls f(port) for every step input this role has (f(port) for every output).
+  template <class F>
+  void for_each_input(F&& f) {
+    std::apply(
+        [&](auto&... slot) {
+          (
+              [&](auto& p) {
+                if constexpr (!std::is_same_v<std::remove_cvref_t<decltype(p)>, std::monostate>)
+                  if (p) f(*p);
+              }(slot),
+              ...);
+        },
+        inputs_);
+  }
+  template <class F>
+  void for_each_input(F&& f) const {
+    std::apply(
+        [&](const auto&... slot) {
+          (
+              [&](const auto& p) {
+                if constexpr (!std::is_same_v<std::remove_cvref_t<decltype(p)>, std::monostate>)
+                  if (p) f(*p);
+              }(slot),
+              ...);
+        },
+        inputs_);
+  }
+  template <class F>
+  void for_each_output(F&& f) {
+    std::apply([&](auto&... p) { ((p ? f(*p) : void()), ...); }, outputs_);
+  }
+  template <class F>
+  void for_each_output(F&& f) const {
+    std::apply([&](const auto&... p) { ((p ? f(*p) : void()), ...); }, outputs_);
+  }
+  // Of the outputs, those of step inputs (an OutputPort: a history that answers re-requests).
+  template <class F>
+  void for_each_step_output(F&& f) {
+    for_each_output([&](auto& port) {
+      if constexpr (requires { port.history; }) f(port);
+    });
+  }
   // This role's endpoints on the conditional edges of the topic table that the run has
   // (shape_): checkpoint parts, resume states, a live pilot, the SCAS edges.
   void add_run_endpoints();
@@ -208,19 +259,15 @@ class RoleLoop {
   PeerTracker peers_;
   Reader<heliflex::RunConfig, heliflex::RunConfigPubSubType> config_r_;
   Reader<heliflex::StepGrant, heliflex::StepGrantPubSubType> grant_r_;
-  std::optional<ControlsOut> controls_out_;
-  std::optional<ControlsIn> controls_in_;
-  std::optional<LoadsOut> loads_out_;
-  std::optional<LoadsIn> loads_in_;
-  std::optional<AirframeOut> airframe_out_;
-  std::optional<AirframeIn> airframe_in_;
+  // The step inputs and outputs, one slot per entry of the topic list (topic_list.hpp); which
+  // this role has follows from the topic table and the run's shape.
+  StepInputs inputs_;
+  StepOutputs outputs_;
   std::optional<Writer<heliflex::StepInputRequest, heliflex::StepInputRequestPubSubType>>
       request_w_;
   std::optional<Reader<heliflex::StepInputRequest, heliflex::StepInputRequestPubSubType>>
       request_r_;
   heliflex::StepInputRequest request_msg_, request_in_;
-  std::optional<Writer<heliflex::RotorState, heliflex::RotorStatePubSubType>> rotor_state_w_;
-  std::optional<Writer<heliflex::BladeLoads, heliflex::BladeLoadsPubSubType>> blade_w_;
   std::optional<Reader<heliflex::TrimResult, heliflex::TrimResultPubSubType>> trim_result_r_;
   std::optional<Reader<heliflex::TrimPoint, heliflex::TrimPointPubSubType>> trim_point_r_;
   std::optional<Writer<heliflex::TrimEvaluation, heliflex::TrimEvaluationPubSubType>> trim_eval_w_;
@@ -268,9 +315,6 @@ class RoleLoop {
   std::unique_ptr<AirframeModel> airframe_;
   RotorOutput rotor_out_;
   AirframeSample current_airframe_;
-
-  heliflex::RotorState rotor_state_msg_out_;
-  heliflex::BladeLoads blade_msg_out_;
 };
 
 }  // namespace heliflex::dds::role_shell

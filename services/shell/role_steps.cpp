@@ -11,9 +11,20 @@ namespace heliflex::dds::role_shell {
 // condition leaves the wait set (the guard condition takes its place).
 class RoleLoop::CriticalInputScope {
  public:
+  // The critical input is the step input that no other input of the step waits behind: every
+  // one but the controls' (the airframe state for the rotor and the SCAS controls, the rotor
+  // loads for the airframe).
   explicit CriticalInputScope(RoleLoop& l) : loop_(l) {
-    if (loop_.airframe_in_) reader_cond_ = &loop_.airframe_in_->reader.condition();
-    if (loop_.loads_in_) reader_cond_ = &loop_.loads_in_->reader.condition();
+    loop_.for_each_input([this](auto& port) {
+      if (std::string_view(port.topic) != topic::kControlInputs) {
+        reader_cond_ = &port.reader.condition();
+        set_ = [](RoleLoop& loop, fdds::DataReaderListener* lst) {
+          loop.for_each_input([lst](auto& p) {
+            if (std::string_view(p.topic) != topic::kControlInputs) p.reader.set_listener(lst);
+          });
+        };
+      }
+    });
     if (!reader_cond_) return;
     loop_.ws_.detach_condition(*reader_cond_);
     loop_.ws_.attach_condition(loop_.critical_guard_);
@@ -36,12 +47,10 @@ class RoleLoop::CriticalInputScope {
   CriticalInputScope& operator=(const CriticalInputScope&) = delete;
 
  private:
-  void set(fdds::DataReaderListener* l) {
-    if (loop_.airframe_in_) loop_.airframe_in_->reader.set_listener(l);
-    if (loop_.loads_in_) loop_.loads_in_->reader.set_listener(l);
-  }
+  void set(fdds::DataReaderListener* l) { set_(loop_, l); }
   RoleLoop& loop_;
   fdds::Condition* reader_cond_ = nullptr;
+  void (*set_)(RoleLoop&, fdds::DataReaderListener*) = nullptr;
 };
 
 template <class S>
@@ -104,9 +113,7 @@ void RoleLoop::drain(Port& p) {
 }
 
 void RoleLoop::drain_inputs() {
-  if (controls_in_) drain(*controls_in_);
-  if (airframe_in_) drain(*airframe_in_);
-  if (loads_in_) drain(*loads_in_);
+  for_each_input([this](auto& port) { drain(port); });
 }
 
 SteadyClock::time_point RoleLoop::slot_start(std::int64_t k) const {
@@ -120,7 +127,7 @@ bool RoleLoop::compute() {
   if (role_ == Role::kAirframe && !initial_published_ && grant_until_ >= 0) {
     // A resumed or restarted run, or one from a saved trim, starts from the part's sample.
     if (!part_loaded_) current_airframe_ = airframe_->initial_state(config_.t0());
-    airframe_out_->write(current_airframe_, run_id_);
+    out<AirframeSample>()->write(current_airframe_, run_id_);
     initial_published_ = true;
     progress = true;
   }
@@ -131,8 +138,8 @@ bool RoleLoop::compute() {
     if (role_ == Role::kControls) {
       // Paced: step k is released at its wall-clock slot (behind it: at once, catching up).
       if (paced_ && t_start < slot_start(k)) break;
-      if (airframe_in_) {  // SCAS: rate feedback from the airframe state of this step
-        const AirframeSample* a = airframe_in_->ring.get(k);
+      if (auto& airframe_in = in<AirframeSample>()) {  // SCAS: rate feedback from this step's
+        const AirframeSample* a = airframe_in->ring.get(k);
         if (!a) break;
         publish_state_before(k);
         controls_->set_airframe(*a);
@@ -140,31 +147,28 @@ bool RoleLoop::compute() {
         publish_state_before(k);
       }
       if (pilot_r_) take_pilot_input(t_start);
-      controls_out_->write(controls_->inputs(k, t), run_id_);
+      out<ControlSample>()->write(controls_->inputs(k, t), run_id_);
     } else if (role_ == Role::kRotor) {
-      const ControlSample* c = controls_in_->ring.get(k);
-      const AirframeSample* a = airframe_in_->ring.get(k);
+      const ControlSample* c = in<ControlSample>()->ring.get(k);
+      const AirframeSample* a = in<AirframeSample>()->ring.get(k);
       if (!c || !a) break;
       publish_state_before(k);
       rotor_->step(*c, *a, k, t, dt, rotor_out_);
       if (!all_finite(rotor_out_.loads)) throw DivergedError(k, t, "the rotor's loads are");
       if (const std::string p = rotor_->validity_problem(); !p.empty())
         throw rotor_left_validity(p, k, t);
-      loads_out_->write(rotor_out_.loads, run_id_);  // the critical path: publish loads first
-      to_idl(rotor_out_.state, run_id_, rotor_state_msg_out_);
-      rotor_state_w_->write(rotor_state_msg_out_);
-      if (!rotor_out_.blade_loads.empty()) {
-        to_idl(rotor_out_.blade_loads, run_id_, blade_msg_out_);
-        blade_w_->write(blade_msg_out_);
-      }
+      out<RotorLoadsSample>()->write(rotor_out_.loads, run_id_);  // the critical path first
+      out<RotorStateSample>()->write(rotor_out_.state, run_id_);
+      if (!rotor_out_.blade_loads.empty())
+        out<BladeLoadsSample>()->write(rotor_out_.blade_loads, run_id_);
     } else {
-      const ControlSample* c = controls_in_->ring.get(k);
-      const RotorLoadsSample* l = loads_in_->ring.get(k);
+      const ControlSample* c = in<ControlSample>()->ring.get(k);
+      const RotorLoadsSample* l = in<RotorLoadsSample>()->ring.get(k);
       if (!c || !l) break;
       publish_state_before(k);
       current_airframe_ = airframe_->step(*c, *l, k, t, dt);
       if (!all_finite(current_airframe_)) throw DivergedError(k, t, "the airframe's state is");
-      airframe_out_->write(current_airframe_, run_id_);
+      out<AirframeSample>()->write(current_airframe_, run_id_);
       // Published first, so that every observer has the contact step.
       if (on_ground(current_airframe_.position[2], scenario_.ground_elevation_m))
         throw ground_contact(current_airframe_.position[2], scenario_.ground_elevation_m,
@@ -213,13 +217,14 @@ void RoleLoop::take_pilot_input(SteadyClock::time_point now) {
 }
 
 std::string RoleLoop::missing_input() const {
-  if (role_ == Role::kControls)
-    return airframe_in_ && !airframe_in_->ring.get(next_k_) ? "airframe state " : "";
+  // e.g. "ControlInputs, AirframeState " (the topics' names), "" when none is missing.
   std::string what;
-  if (!controls_in_->ring.get(next_k_)) what += "controls ";
-  if (role_ == Role::kRotor && !airframe_in_->ring.get(next_k_)) what += "airframe state ";
-  if (role_ == Role::kAirframe && !loads_in_->ring.get(next_k_)) what += "rotor loads ";
-  return what;
+  for_each_input([&](const auto& port) {
+    if (port.ring.get(next_k_)) return;
+    const std::string_view t(port.topic);
+    what += (what.empty() ? "" : ", ") + std::string(t.substr(t.rfind('/') + 1));
+  });
+  return what.empty() ? what : what + " ";
 }
 
 std::chrono::microseconds RoleLoop::request_missing() {
@@ -256,21 +261,23 @@ std::chrono::microseconds RoleLoop::request_missing() {
     const bool slot_come = !paced_ || now >= slot_start(next_k_);
     if (paced_ && !slot_come)
       sleep = std::chrono::duration_cast<std::chrono::microseconds>(slot_start(next_k_) - now);
-    if (airframe_in_)
-      check(*airframe_in_, airframe_in_->ring.get(next_k_) != nullptr, slot_come,
+    if (auto& airframe_in = in<AirframeSample>())
+      check(*airframe_in, airframe_in->ring.get(next_k_) != nullptr, slot_come,
             paced_ ? slot_start(next_k_) : SteadyClock::time_point{});
     return sleep;
   }
-  const bool have_controls = controls_in_->ring.get(next_k_) != nullptr;
-  const bool have_other = role_ == Role::kRotor ? airframe_in_->ring.get(next_k_) != nullptr
-                                                : loads_in_->ring.get(next_k_) != nullptr;
-  // Controls in a paced run are due at their slot, not before.
-  check(*controls_in_, have_controls, have_other,
-        paced_ ? slot_start(next_k_) : SteadyClock::time_point{});
-  if (role_ == Role::kRotor)
-    check(*airframe_in_, have_other, have_controls, SteadyClock::time_point{});
-  else
-    check(*loads_in_, have_other, have_controls, SteadyClock::time_point{});
+  auto& controls_in = *in<ControlSample>();
+  const bool have_controls = controls_in.ring.get(next_k_) != nullptr;
+  // The other input: the airframe state for the rotor, the rotor loads for the airframe.
+  const auto check_other = [&](auto& port) {
+    if (std::string_view(port.topic) == topic::kControlInputs) return;
+    const bool have_other = port.ring.get(next_k_) != nullptr;
+    // Controls in a paced run are due at their slot, not before.
+    check(controls_in, have_controls, have_other,
+          paced_ ? slot_start(next_k_) : SteadyClock::time_point{});
+    check(port, have_other, have_controls, SteadyClock::time_point{});
+  };
+  for_each_input(check_other);
   return sleep;
 }
 
@@ -278,15 +285,13 @@ void RoleLoop::answer_requests() {
   while (request_r_->take(request_in_)) {
     if (std::string_view(request_in_.run_id().c_str()) != run_id_) continue;
     const std::string_view t(request_in_.topic().c_str());
-    bool answered = false;
-    if (controls_out_ && t == controls_out_->topic)
-      answered = controls_out_->answer(request_in_.step(), run_id_);
-    else if (airframe_out_ && t == airframe_out_->topic)
-      answered = airframe_out_->answer(request_in_.step(), run_id_);
-    else if (loads_out_ && t == loads_out_->topic)
-      answered = loads_out_->answer(request_in_.step(), run_id_);
-    else
-      continue;  // another service's topic (or our own request)
+    bool mine = false, answered = false;
+    for_each_step_output([&](auto& port) {
+      if (t != port.topic) return;
+      mine = true;
+      answered = port.answer(request_in_.step(), run_id_);
+    });
+    if (!mine) continue;  // another service's topic (or our own request)
     if (answered)
       spdlog::info("re-sent {} of step {} to {}", t, request_in_.step(),
                    request_in_.requester().c_str());
@@ -372,11 +377,7 @@ void RoleLoop::flush_writers() {
   const long long last = n_steps_ - 1;
   auto all_acked = [&] {
     bool all = true;
-    if (controls_out_) all = controls_out_->writer.wait_acked(0.0) && all;
-    if (loads_out_) all = loads_out_->writer.wait_acked(0.0) && all;
-    if (airframe_out_) all = airframe_out_->writer.wait_acked(0.0) && all;
-    if (rotor_state_w_) all = rotor_state_w_->wait_acked(0.0) && all;
-    if (blade_w_) all = blade_w_->wait_acked(0.0) && all;
+    for_each_output([&all](auto& port) { all = port.writer.wait_acked(0.0) && all; });
     return all;
   };
   auto observers_have_all = [&] {

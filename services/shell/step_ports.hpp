@@ -9,12 +9,16 @@
 #include <chrono>
 #include <cstdint>
 #include <cstring>
+#include <optional>
 #include <string>
+#include <tuple>
 #include <utility>
+#include <variant>
 #include <vector>
 
 #include "heliflex/dds/convert.hpp"
 #include "heliflex/dds/node.hpp"
+#include "heliflex/dds/topics.hpp"
 #include "heliflex/dds/topology.hpp"
 #include "heliflex/messages.hpp"
 
@@ -111,16 +115,56 @@ struct OutputPort {
   long long failed_writes = 0;
 };
 
-using ControlsIn =
-    InputPort<ControlSample, heliflex::ControlInputs, heliflex::ControlInputsPubSubType>;
-using AirframeIn =
-    InputPort<AirframeSample, heliflex::AirframeState, heliflex::AirframeStatePubSubType>;
-using LoadsIn = InputPort<RotorLoadsSample, heliflex::RotorLoads, heliflex::RotorLoadsPubSubType>;
-using ControlsOut =
-    OutputPort<ControlSample, heliflex::ControlInputs, heliflex::ControlInputsPubSubType>;
-using AirframeOut =
-    OutputPort<AirframeSample, heliflex::AirframeState, heliflex::AirframeStatePubSubType>;
-using LoadsOut = OutputPort<RotorLoadsSample, heliflex::RotorLoads, heliflex::RotorLoadsPubSubType>;
+// A recorded topic that is not a step input (RotorState, BladeLoads) as its producer writes it:
+// the writer and its sample, no history and no repair twin.
+template <class Msg, class PST>
+struct PlainOutput {
+  explicit PlainOutput(Node& n, const char* t) : topic(t), writer(n, t, QosClass::kData) {}
+  int matched() const { return writer.matched(); }
+  template <class S>
+  void write(const S& s, const std::string& run_id) {
+    to_idl(s, run_id, msg);
+    writer.write(msg);
+  }
+  const char* topic;
+  Writer<Msg, PST> writer;
+  Msg msg;
+};
+
+// The ports of the topic list's entry I (heliflex/topic_list.hpp): a step input has an input
+// port (with its repair twin) and an output port (with its history); the other recorded topics
+// a plain output. Which of them a role has is the topic table's (takes_part).
+template <std::size_t I>
+struct ListPorts {
+  using Topic = std::tuple_element_t<I, std::remove_cv_t<decltype(kDataTopics)>>;
+  using S = typename Topic::sample_type;
+  using Msg = typename Topic::idl_type;
+  using PST = typename Topic::pubsub_type;
+  static constexpr const char* topic = std::get<I>(kDataTopics).topic;
+  static constexpr bool step_input = repair_of(topic) != nullptr;
+  using In = std::conditional_t<step_input, std::optional<InputPort<S, Msg, PST>>, std::monostate>;
+  using Out =
+      std::optional<std::conditional_t<step_input, OutputPort<S, Msg, PST>, PlainOutput<Msg, PST>>>;
+};
+template <class Seq>
+struct ListPortTuples;
+template <std::size_t... I>
+struct ListPortTuples<std::index_sequence<I...>> {
+  using Inputs = std::tuple<typename ListPorts<I>::In...>;
+  using Outputs = std::tuple<typename ListPorts<I>::Out...>;
+};
+// A role's step ports, one slot per entry of the topic list (empty where the role has none).
+using StepInputs = ListPortTuples<std::make_index_sequence<kRecordedTopicCount>>::Inputs;
+using StepOutputs = ListPortTuples<std::make_index_sequence<kRecordedTopicCount>>::Outputs;
+
+// Calls f.template operator()<I>() for every entry of the topic list.
+template <class F>
+void for_each_list_index(F&& f) {
+  [&]<std::size_t... I>(std::index_sequence<I...>) {
+    (f.template operator()<I>(), ...);
+  }
+  (std::make_index_sequence<kRecordedTopicCount>{});
+}
 
 // A step input is re-requested when a later step of its topic arrived first (at once), or when
 // it alone has been missing this long (its writer may still be computing: a request for a step
