@@ -9,6 +9,7 @@
 
 #include "heliflex/bridge.hpp"
 #include "heliflex/build_id.hpp"
+#include "heliflex/dds/program.hpp"
 #include "heliflex/errors.hpp"
 
 using namespace heliflex;
@@ -57,15 +58,7 @@ int main(int argc, char** argv) {
                  "DIS marking: the aircraft's name, 1 to 11 ASCII characters")
       ->capture_default_str();
   add_observer_name_option(app, o.name);
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    const int rc = app.exit(e);
-    return rc == 0 ? exit_code::kOk : exit_code::kConfig;
-  }
-  setup_logging("bridge", cli.log_level);
-  install_signal_handlers();
-  try {
+  return program_main(app, argc, argv, "bridge", cli.log_level, [&]() -> int {
     // With DDS Security a bridge is a monitor: it reads what a monitor reads, under its identity.
     if (cli.dds.identity.empty()) cli.dds.identity = "monitor";
     validate(cli.dds);
@@ -89,11 +82,5 @@ int main(int argc, char** argv) {
     o.dis_template.force = static_cast<std::uint8_t>(force);
     o.dis_template.marking = marking;
     return run_bridge(cli, o);
-  } catch (const ConfigError& e) {
-    spdlog::error("{}", e.what());
-    return exit_code::kConfig;
-  } catch (const std::exception& e) {
-    spdlog::error("internal error: {}", e.what());
-    return exit_code::kInternal;
-  }
+  });
 }

@@ -9,6 +9,7 @@
 #include <string>
 
 #include "heliflex/build_id.hpp"
+#include "heliflex/dds/program.hpp"
 #include "heliflex/errors.hpp"
 #include "heliflex/monitor.hpp"
 #include "heliflex/record_cli.hpp"
@@ -43,26 +44,12 @@ int main(int argc, char** argv) {
   app.add_option("--wait-s", wait_s, "how long to wait for a run to appear (s)")
       ->capture_default_str()
       ->check(CLI::Range(0.1, 86400.0));
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    const int rc = app.exit(e);
-    return rc == 0 ? exit_code::kOk : exit_code::kConfig;
-  }
-  setup_logging("monitor", cli.log_level);
-  install_signal_handlers();
-  try {
+  return program_main(app, argc, argv, "monitor", cli.log_level, [&]() -> int {
     validate(cli.dds);
     cli.place();
     require_run_name(name, "--name");
     const RecordRates rates = recording.rates();
     const RecordFormat record_format = recording.record_format();
     return run_monitor(cli, {name, out_dir, wait_s, best_effort, rates, record_format});
-  } catch (const ConfigError& e) {
-    spdlog::error("{}", e.what());
-    return exit_code::kConfig;
-  } catch (const std::exception& e) {
-    spdlog::error("internal error: {}", e.what());
-    return exit_code::kInternal;
-  }
+  });
 }

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "heliflex/build_id.hpp"
+#include "heliflex/dds/program.hpp"
 #include "heliflex/errors.hpp"
 #include "role_loop.hpp"
 
@@ -46,44 +47,36 @@ int run_role_service(Role role, int argc, char** argv, void (*extra_options)(CLI
                  "path had lost it (TOPIC: ControlInputs, AirframeState or RotorLoads, one this "
                  "service reads; the controls read AirframeState with controls.scas); repeatable")
       ->type_name("TOPIC@STEP");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    const int rc = app.exit(e);
-    return rc == 0 ? exit_code::kOk : exit_code::kConfig;
-  }
-  setup_logging(name, cli.log_level);
-  install_signal_handlers();
-  role_shell::FaultDrops drops;
-  for (const std::string& spec : drop_specs) {
-    const auto at = spec.find('@');
-    const std::string t = spec.substr(0, at);
-    const bool reads = (t == "ControlInputs" && role != Role::kControls) ||
-                       (t == "AirframeState" && role != Role::kAirframe) ||
-                       (t == "RotorLoads" && role == Role::kAirframe);
-    long long step = -1;
-    if (at != std::string::npos) {
-      try {
-        std::size_t used = 0;
-        step = std::stoll(spec.substr(at + 1), &used);
-        if (used != spec.size() - at - 1) step = -1;
-      } catch (const std::exception&) {
-        step = -1;
+  return program_main(app, argc, argv, name, cli.log_level, [&]() -> int {
+    role_shell::FaultDrops drops;
+    for (const std::string& spec : drop_specs) {
+      const auto at = spec.find('@');
+      const std::string t = spec.substr(0, at);
+      const bool reads = (t == "ControlInputs" && role != Role::kControls) ||
+                         (t == "AirframeState" && role != Role::kAirframe) ||
+                         (t == "RotorLoads" && role == Role::kAirframe);
+      long long step = -1;
+      if (at != std::string::npos) {
+        try {
+          std::size_t used = 0;
+          step = std::stoll(spec.substr(at + 1), &used);
+          if (used != spec.size() - at - 1) step = -1;
+        } catch (const std::exception&) {
+          step = -1;
+        }
       }
+      if (!reads || step < 0) {
+        spdlog::error(
+            "--fault-drop-input '{}': expected TOPIC@STEP with a step >= 0 and a topic "
+            "the {} service reads ({})",
+            spec, name,
+            role == Role::kRotor      ? "ControlInputs, AirframeState"
+            : role == Role::kAirframe ? "ControlInputs, RotorLoads"
+                                      : "AirframeState, with controls.scas");
+        return exit_code::kConfig;
+      }
+      drops.drops.emplace_back(t, step);
     }
-    if (!reads || step < 0) {
-      spdlog::error(
-          "--fault-drop-input '{}': expected TOPIC@STEP with a step >= 0 and a topic "
-          "the {} service reads ({})",
-          spec, name,
-          role == Role::kRotor      ? "ControlInputs, AirframeState"
-          : role == Role::kAirframe ? "ControlInputs, RotorLoads"
-                                    : "AirframeState, with controls.scas");
-      return exit_code::kConfig;
-    }
-    drops.drops.emplace_back(t, step);
-  }
-  try {
     validate(cli.dds);
     cli.place();
     int rc = exit_code::kInternal;
@@ -93,13 +86,7 @@ int run_role_service(Role role, int argc, char** argv, void (*extra_options)(CLI
       arm_exit_watchdog(rc);  // the DDS teardown below may not hold the process
     }
     return rc;
-  } catch (const ConfigError& e) {
-    spdlog::error("{}", e.what());
-    return exit_code::kConfig;
-  } catch (const std::exception& e) {
-    spdlog::error("internal error: {}", e.what());
-    return exit_code::kInternal;
-  }
+  });
 }
 
 }  // namespace heliflex::dds

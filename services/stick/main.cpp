@@ -12,11 +12,12 @@
 
 #include "heliflex/build_id.hpp"
 #include "heliflex/config_cli.hpp"
+#include "heliflex/control_travel.hpp"
 #include "heliflex/data_dir.hpp"
 #include "heliflex/dds/convert.hpp"
+#include "heliflex/dds/program.hpp"
 #include "heliflex/dds/service_base.hpp"
 #include "heliflex/errors.hpp"
-#include "heliflex/control_travel.hpp"
 #include "heliflex/stick.hpp"
 #include "heliflex/stick_device.hpp"
 
@@ -218,31 +219,20 @@ int main(int argc, char** argv) {
   app.add_flag("--list", o.list, "list the joysticks and game controllers and exit");
   app.add_flag("--calibrate", o.calibrate,
                "print the device's raw axes and buttons and the mapped controls (no DDS)");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    const int rc = app.exit(e);
-    return rc == 0 ? exit_code::kOk : exit_code::kConfig;
-  }
-  setup_logging("stick", cli.log_level);
-  install_signal_handlers();
-  try {
-    if (!o.source.empty()) require_run_name(o.source, "--source");
-    if (!o.script.empty() && (o.list || o.calibrate))
-      throw ConfigError("(command line)", "--script", "not with --list or --calibrate");
-    if (o.list) return list_devices();
-    if (o.calibrate) return calibrate(o, stick::load_mapping(o.mapping));
-    if (cli.dds.identity.empty()) cli.dds.identity = "pilot";  // DDS Security: the pilot's
-    validate(cli.dds);
-    cli.place();
-    const int rc = publish(cli, o);
-    arm_exit_watchdog(rc);
-    return rc;
-  } catch (const ConfigError& e) {
-    spdlog::error("{}", e.what());
-    return exit_code::kConfig;
-  } catch (const std::exception& e) {
-    spdlog::error("{}", e.what());
-    return exit_code::kInternal;
-  }
+  return program_main(
+      app, argc, argv, "stick", cli.log_level,
+      [&]() -> int {
+        if (!o.source.empty()) require_run_name(o.source, "--source");
+        if (!o.script.empty() && (o.list || o.calibrate))
+          throw ConfigError("(command line)", "--script", "not with --list or --calibrate");
+        if (o.list) return list_devices();
+        if (o.calibrate) return calibrate(o, stick::load_mapping(o.mapping));
+        if (cli.dds.identity.empty()) cli.dds.identity = "pilot";  // DDS Security: the pilot's
+        validate(cli.dds);
+        cli.place();
+        const int rc = publish(cli, o);
+        arm_exit_watchdog(rc);
+        return rc;
+      },
+      "");
 }

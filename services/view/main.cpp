@@ -9,6 +9,7 @@
 #include <string>
 
 #include "heliflex/build_id.hpp"
+#include "heliflex/dds/program.hpp"
 #include "heliflex/errors.hpp"
 #include "heliflex/view.hpp"
 
@@ -38,15 +39,7 @@ int main(int argc, char** argv) {
                  "replay: simulated seconds per wall-clock second (the page changes it too)")
       ->capture_default_str()
       ->check(CLI::Range(0.01, 100.0));
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    const int rc = app.exit(e);
-    return rc == 0 ? exit_code::kOk : exit_code::kConfig;
-  }
-  setup_logging("view", cli.log_level);
-  install_signal_handlers();
-  try {
+  return program_main(app, argc, argv, "view", cli.log_level, [&]() -> int {
     // With DDS Security a view is a monitor: it reads what a monitor reads, under its identity.
     if (cli.dds.identity.empty()) cli.dds.identity = "monitor";
     validate(cli.dds);
@@ -56,11 +49,5 @@ int main(int argc, char** argv) {
     if (!o.replay_dir.empty() && !std::filesystem::is_directory(o.replay_dir))
       throw ConfigError("(command line)", "--replay", "'" + o.replay_dir + "' is not a folder");
     return run_view(cli, o);
-  } catch (const ConfigError& e) {
-    spdlog::error("{}", e.what());
-    return exit_code::kConfig;
-  } catch (const std::exception& e) {
-    spdlog::error("internal error: {}", e.what());
-    return exit_code::kInternal;
-  }
+  });
 }
