@@ -15,9 +15,9 @@
 #include <numbers>
 #include <thread>
 
-#include "heliflex/scenario.hpp"
 #include "heliflex/dds/convert.hpp"
 #include "heliflex/errors.hpp"
+#include "heliflex/scenario.hpp"
 
 namespace heliflex::dds {
 namespace {

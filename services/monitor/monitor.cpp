@@ -191,17 +191,17 @@ class Monitor {
   // Calls f(recording, topic entry) for every recorded topic, in the list's order.
   template <class F>
   void for_each_recording(F&& f) {
-    std::apply(
-        [&](auto&... r) { std::apply([&](const auto&... t) { (f(r, t), ...); }, kDataTopics); },
-        recordings_);
+    for_each_recording_of(recordings_, f);
   }
   template <class F>
   void for_each_recording(F&& f) const {
+    for_each_recording_of(recordings_, f);
+  }
+  template <class R, class F>
+  static void for_each_recording_of(R& recordings, F& f) {
     std::apply(
-        [&](const auto&... r) {
-          std::apply([&](const auto&... t) { (f(r, t), ...); }, kDataTopics);
-        },
-        recordings_);
+        [&](auto&... r) { std::apply([&](const auto&... t) { (f(r, t), ...); }, kDataTopics); },
+        recordings);
   }
 
   // The topics not yet recorded to the run's last step `last` (a topic written past it, the

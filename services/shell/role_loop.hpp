@@ -61,9 +61,26 @@ class RoleLoop {
   auto& out() {
     return std::get<recorded_index<S>>(outputs_);
   }
-  // Calls f(port) for every step input this role has (f(port) for every output).
+  // Calls f(port) for every step input this role has (f(port) for every output); const or not.
   template <class F>
   void for_each_input(F&& f) {
+    for_each_slot(inputs_, f);
+  }
+  template <class F>
+  void for_each_input(F&& f) const {
+    for_each_slot(inputs_, f);
+  }
+  template <class F>
+  void for_each_output(F&& f) {
+    for_each_slot(outputs_, f);
+  }
+  template <class F>
+  void for_each_output(F&& f) const {
+    for_each_slot(outputs_, f);
+  }
+  // f(port) for every engaged slot of a tuple of ports (std::monostate: a topic without one).
+  template <class Slots, class F>
+  static void for_each_slot(Slots& slots, F& f) {
     std::apply(
         [&](auto&... slot) {
           (
@@ -73,28 +90,7 @@ class RoleLoop {
               }(slot),
               ...);
         },
-        inputs_);
-  }
-  template <class F>
-  void for_each_input(F&& f) const {
-    std::apply(
-        [&](const auto&... slot) {
-          (
-              [&](const auto& p) {
-                if constexpr (!std::is_same_v<std::remove_cvref_t<decltype(p)>, std::monostate>)
-                  if (p) f(*p);
-              }(slot),
-              ...);
-        },
-        inputs_);
-  }
-  template <class F>
-  void for_each_output(F&& f) {
-    std::apply([&](auto&... p) { ((p ? f(*p) : void()), ...); }, outputs_);
-  }
-  template <class F>
-  void for_each_output(F&& f) const {
-    std::apply([&](const auto&... p) { ((p ? f(*p) : void()), ...); }, outputs_);
+        slots);
   }
   // Of the outputs, those of step inputs (an OutputPort: a history that answers re-requests).
   template <class F>

@@ -7,23 +7,22 @@
 
 namespace heliflex::dds::role_shell {
 
+namespace {
+// A role's critical input is the step input that no other input of the step waits behind: every
+// one but the controls' (the airframe state for the rotor and the SCAS controls, the rotor loads
+// for the airframe). Its samples are taken on Fast DDS's receiving thread (CriticalInputScope).
+bool critical_input(const char* topic) {
+  return std::string_view(topic) != topic::kControlInputs;
+}
+}  // namespace
+
 // The listener is attached for the step loop's lifetime; meanwhile the critical reader's
 // condition leaves the wait set (the guard condition takes its place).
 class RoleLoop::CriticalInputScope {
  public:
-  // The critical input is the step input that no other input of the step waits behind: every
-  // one but the controls' (the airframe state for the rotor and the SCAS controls, the rotor
-  // loads for the airframe).
   explicit CriticalInputScope(RoleLoop& l) : loop_(l) {
     loop_.for_each_input([this](auto& port) {
-      if (std::string_view(port.topic) != topic::kControlInputs) {
-        reader_cond_ = &port.reader.condition();
-        set_ = [](RoleLoop& loop, fdds::DataReaderListener* lst) {
-          loop.for_each_input([lst](auto& p) {
-            if (std::string_view(p.topic) != topic::kControlInputs) p.reader.set_listener(lst);
-          });
-        };
-      }
+      if (critical_input(port.topic)) reader_cond_ = &port.reader.condition();
     });
     if (!reader_cond_) return;
     loop_.ws_.detach_condition(*reader_cond_);
@@ -47,10 +46,13 @@ class RoleLoop::CriticalInputScope {
   CriticalInputScope& operator=(const CriticalInputScope&) = delete;
 
  private:
-  void set(fdds::DataReaderListener* l) { set_(loop_, l); }
+  void set(fdds::DataReaderListener* l) {
+    loop_.for_each_input([l](auto& port) {
+      if (critical_input(port.topic)) port.reader.set_listener(l);
+    });
+  }
   RoleLoop& loop_;
   fdds::Condition* reader_cond_ = nullptr;
-  void (*set_)(RoleLoop&, fdds::DataReaderListener*) = nullptr;
 };
 
 template <class S>
@@ -270,7 +272,7 @@ std::chrono::microseconds RoleLoop::request_missing() {
   const bool have_controls = controls_in.ring.get(next_k_) != nullptr;
   // The other input: the airframe state for the rotor, the rotor loads for the airframe.
   const auto check_other = [&](auto& port) {
-    if (std::string_view(port.topic) == topic::kControlInputs) return;
+    if (!critical_input(port.topic)) return;
     const bool have_other = port.ring.get(next_k_) != nullptr;
     // Controls in a paced run are due at their slot, not before.
     check(controls_in, have_controls, have_other,

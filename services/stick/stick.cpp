@@ -5,8 +5,8 @@
 #include <cmath>
 #include <fstream>
 
-#include "heliflex/errors.hpp"
 #include "heliflex/control_travel.hpp"
+#include "heliflex/errors.hpp"
 #include "heliflex/recorder.hpp"
 #include "heliflex/yaml_fields.hpp"
 

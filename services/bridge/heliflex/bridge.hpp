@@ -9,11 +9,11 @@
 #include <string>
 #include <vector>
 
+#include "heliflex/control_travel.hpp"
 #include "heliflex/dds/service_base.hpp"
 #include "heliflex/dis.hpp"
 #include "heliflex/fg_net_fdm.hpp"
 #include "heliflex/messages.hpp"
-#include "heliflex/control_travel.hpp"
 #include "heliflex/scenario.hpp"
 
 namespace heliflex::dds {

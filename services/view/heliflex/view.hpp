@@ -7,9 +7,9 @@
 #include <optional>
 #include <string>
 
+#include "heliflex/control_travel.hpp"
 #include "heliflex/dds/service_base.hpp"
 #include "heliflex/messages.hpp"
-#include "heliflex/control_travel.hpp"
 #include "heliflex/scenario.hpp"
 
 namespace heliflex::dds {

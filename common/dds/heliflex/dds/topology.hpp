@@ -109,15 +109,10 @@ inline constexpr TopicRoute kOtherRoutes[] = {
   TopicRoute{"heliflex/" #Idl,                                                              \
              #Idl,                                                                          \
              QosClass::kData,                                                               \
-             [] {                                                                           \
-               using namespace party;                                                       \
-               return writer;                                                               \
-             }(),                                                                           \
-             [] {                                                                           \
-               using namespace party;                                                       \
-               return (readers) | kMonitor;                                                 \
-             }(),                                                                           \
+             (writer),                                                                      \
+             (readers) | party::kMonitor,                                                   \
              (step_input) ? "heliflex/repair/" #Idl : nullptr},
+using namespace party;  // (in detail) the list names its writers and readers as party:: bits
 inline constexpr TopicRoute kRecordedRoutes[] = {
     HELIFLEX_RECORDED_TOPICS(HELIFLEX_RECORDED_ROUTE_)};
 #undef HELIFLEX_RECORDED_ROUTE_
