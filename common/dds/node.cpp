@@ -256,6 +256,8 @@ int depth_of(QosClass q) {
       return 4;
     case QosClass::kData:
       return 1024;
+    case QosClass::kBatch:
+      return 32;  // the same 1024 steps as kData, RECORD_BATCH_STEPS to a sample
     case QosClass::kTrim:
     case QosClass::kRepair:
       return 16;
@@ -274,28 +276,31 @@ fdds::DataWriterQos writer_qos(fdds::DataWriterQos q, QosClass qc, bool asynchro
   q.resource_limits().max_instances = qc == QosClass::kState ? 64 : 1;
   q.resource_limits().max_samples_per_instance = depth_of(qc);
   q.resource_limits().max_samples = depth_of(qc) * (qc == QosClass::kState ? 64 : 1);
+  // A batch's largest serialised size is 32 of its steps' (the blade loads': 138 KB), and the
+  // history's payloads are allocated at that size: 4 at first, more only when readers lag.
+  if (qc == QosClass::kBatch) q.resource_limits().allocated_samples = 4;
   // Fast heartbeats so a lost sample is repaired in milliseconds, not seconds (pitfall 2).
   q.reliable_writer_qos().times.heartbeatPeriod = eprosima::fastrtps::Duration_t(0, 20'000'000);
   q.reliable_writer_qos().times.nackResponseDelay = eprosima::fastrtps::Duration_t(0, 0);
   q.publish_mode().kind =
       asynchronous ? fdds::ASYNCHRONOUS_PUBLISH_MODE : fdds::SYNCHRONOUS_PUBLISH_MODE;
   q.data_sharing().off();
-  if (qc == QosClass::kData) {
-    // Lockstep data. Positive acknowledgements stay on: with disable_positive_acks, a matched
-    // best-effort reader (any outside subscriber may choose one) aborts this process in Fast DDS
-    // 2.9.1 (StatefulWriter.cpp:446; fastdds-notes.md). KEEP_LAST never blocks the writer: a
-    // stopped reliable reader only loses what falls out of the 1024 samples (256 were too few
-    // for a secure monitor on a loaded machine: it lost 71 AirframeState samples of 10000 in a
-    // full ctest run, 2026-12-16). The depth is a trade-off in Fast DDS 2.9.1: a matched reader
-    // that acknowledges nothing (stopped, killed, until its lease runs out) costs every write
-    // in proportion to it (observer_bench.sh, 2026-12-16, 5 s runs, two pairs: CTR with a
-    // stopped monitor 0.29-0.31 at 1024, 0.62-0.66 at 4096; none 0.17-0.27).
-    // Fast DDS restarts a reliable reader's NACK-suppression timer on every sample sent to it;
-    // with the default duration (0) the timer has always fired already, so every sample wakes
-    // the event thread, which then contends for this writer's mutex (perf, 2026-12-16,
-    // two-mass with a monitor attached: 5.7 voluntary context switches per step in the rotor;
-    // 0.7-1.0 with 10 ms). A NACK for a sample sent in the last 10 ms is ignored: a monitor's
-    // repair comes one heartbeat later.
+  if (qc == QosClass::kData || qc == QosClass::kBatch) {
+    // Lockstep data and its recording batches. Positive acknowledgements stay on: with
+    // disable_positive_acks, a matched best-effort reader (any outside subscriber may choose one)
+    // aborts this process in Fast DDS 2.9.1 (StatefulWriter.cpp:446; fastdds-notes.md). KEEP_LAST
+    // never blocks the writer: a stopped reliable reader only loses what falls out of the 1024
+    // samples (256 were too few for a secure monitor on a loaded machine: it lost 71 AirframeState
+    // samples of 10000 in a full ctest run, 2026-12-16). The depth is a trade-off in Fast
+    // DDS 2.9.1: a matched reader that acknowledges nothing (stopped, killed, until its lease runs
+    // out) costs every write in proportion to it (observer_bench.sh, 2026-12-16, 5 s runs, two
+    // pairs: CTR with a stopped monitor 0.29-0.31 at 1024, 0.62-0.66 at 4096; none 0.17-0.27). Fast
+    // DDS restarts a reliable reader's NACK-suppression timer on every sample sent to it; with the
+    // default duration (0) the timer has always fired already, so every sample wakes the event
+    // thread, which then contends for this writer's mutex (perf, 2026-12-16, two-mass with a
+    // monitor attached: 5.7 voluntary context switches per step in the rotor; 0.7-1.0 with 10 ms).
+    // A NACK for a sample sent in the last 10 ms is ignored: a monitor's repair comes one heartbeat
+    // later.
     q.reliable_writer_qos().times.nackSupressionDuration =
         eprosima::fastrtps::Duration_t(0, 10'000'000);
     // No heartbeat piggybacked on each sample (KEEP_LAST keeps the history full, so Fast DDS
@@ -337,6 +342,7 @@ fdds::DataReaderQos reader_qos(fdds::DataReaderQos q, QosClass qc, bool best_eff
   q.resource_limits().max_instances = qc == QosClass::kState ? 256 : 1;
   q.resource_limits().max_samples_per_instance = depth_of(qc);
   q.resource_limits().max_samples = depth_of(qc) * (qc == QosClass::kState ? 256 : 1);
+  if (qc == QosClass::kBatch) q.resource_limits().allocated_samples = 4;  // as the writer's
   q.reliable_reader_qos().times.heartbeatResponseDelay = eprosima::fastrtps::Duration_t(0, 0);
   q.data_sharing().off();
   return q;

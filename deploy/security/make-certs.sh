@@ -190,22 +190,23 @@ sign governance.xml governance.p7s
 
 # Who writes and reads what: common/dds/heliflex/dds/topology.hpp (kTopology), as in the topic
 # table of idl/README.md; tests/unit/topology_test.cpp fails when the three disagree.
-readable_all="RunConfig ServiceStatus StepGrant PilotInput ControlInputs AirframeState RotorLoads RotorState BladeLoads TrimPoint TrimEvaluation TrimResult RunSummary"
+readable_all="RunConfig ServiceStatus StepGrant PilotInput ControlInputs AirframeState RotorLoads RotorState BladeLoads batch/ControlInputs batch/AirframeState batch/RotorLoads batch/RotorState batch/BladeLoads TrimPoint TrimEvaluation TrimResult RunSummary"
 identity supervisor
 # ModelState: the services' parts of a checkpoint (--checkpoint-every-s), for the supervisor only;
 # ResumeState: the parts of the checkpoint a run resumes from (--resume), back to the services.
 permissions supervisor "RunConfig ServiceStatus StepGrant TrimPoint TrimResult RunSummary ResumeState" \
   "ServiceStatus AirframeState TrimEvaluation ModelState"
 identity rotor
-# StepInputRequest and repair/*: a lost step input asked for again (idl/README.md "Topics and QoS").
-permissions rotor "ServiceStatus RotorLoads RotorState BladeLoads TrimEvaluation StepInputRequest repair/RotorLoads ModelState" \
+# StepInputRequest and repair/*: a lost step input asked for again (idl/README.md "Topics and QoS");
+# batch/*: the recording batches of the topics each service writes, for the monitors.
+permissions rotor "ServiceStatus RotorLoads RotorState BladeLoads batch/RotorLoads batch/RotorState batch/BladeLoads TrimEvaluation StepInputRequest repair/RotorLoads ModelState" \
   "RunConfig ServiceStatus StepGrant ControlInputs AirframeState TrimPoint TrimResult StepInputRequest repair/ControlInputs repair/AirframeState ResumeState"
 identity airframe
-permissions airframe "ServiceStatus AirframeState TrimEvaluation StepInputRequest repair/AirframeState ModelState" \
+permissions airframe "ServiceStatus AirframeState batch/AirframeState TrimEvaluation StepInputRequest repair/AirframeState ModelState" \
   "RunConfig ServiceStatus StepGrant ControlInputs RotorLoads TrimPoint TrimEvaluation TrimResult StepInputRequest repair/ControlInputs repair/RotorLoads ResumeState"
 identity controls
 # PilotInput: live controls; AirframeState and StepInputRequest out: the SCAS's rate feedback.
-permissions controls "ServiceStatus ControlInputs repair/ControlInputs StepInputRequest ModelState" \
+permissions controls "ServiceStatus ControlInputs batch/ControlInputs repair/ControlInputs StepInputRequest ModelState" \
   "RunConfig ServiceStatus StepGrant TrimResult StepInputRequest PilotInput AirframeState repair/AirframeState ResumeState"
 # The pilot (heliflex-stick, a cockpit): writes PilotInput and nothing else of the run.
 identity pilot

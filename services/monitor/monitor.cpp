@@ -31,12 +31,13 @@
 namespace heliflex::dds {
 namespace {
 
-// What the monitor keeps for one recorded topic (the topic list, heliflex/dds/topics.hpp): its
-// reader, the sample being taken, its rows and the last step recorded.
+// What the monitor keeps for one recorded topic (the topic list, heliflex/dds/topics.hpp): the
+// reader of its recording batches (heliflex/batch/<Idl>), the batch being taken, the rows of one
+// of its steps and the last step recorded.
 template <class Topic>
 struct Recording {
-  Reader<typename Topic::idl_type, typename Topic::pubsub_type> reader;
-  typename Topic::idl_type msg;
+  Reader<typename Topic::batch_type, typename Topic::batch_pubsub_type> reader;
+  typename Topic::batch_type msg;
   std::vector<typename Topic::sample_type> rows;
   long long last = -1;
 };
@@ -68,7 +69,7 @@ class Monitor {
         trim_eval_r_(node_, topic::kTrimEvaluation, QosClass::kTrim),
         trim_result_r_(node_, topic::kTrimResult, QosClass::kState) {
     for_each_recording([&](auto& r, const auto& topic) {
-      r.reader = {node_, topic.topic, QosClass::kData, best_effort_};
+      r.reader = {node_, topic.batch_topic, QosClass::kBatch, best_effort_};
     });
     for (fdds::Condition* c :
          {&peers_.condition(), &config_r_.condition(), &summary_r_.condition(),
@@ -90,8 +91,8 @@ class Monitor {
       if (rec_) {
         // Recording: drain every 10 ms instead of waking on every sample. Measured: the
         // monitor spent half its CPU in wake-ups and futexes (kernel 37 %, syscall 12 %), and its
-        // CPU is taken from the lockstep on a 2-core machine. The data readers keep 1024 samples
-        // (a second at 1000 steps/s), so nothing is lost.
+        // CPU is taken from the lockstep on a 2-core machine. The batch readers keep 32 batches
+        // of 32 steps (a second at 1000 steps/s), so nothing is lost.
         std::this_thread::sleep_for(std::chrono::milliseconds(10));
       } else {
         ws_.wait(active, eprosima::fastrtps::Duration_t(0, 100'000'000));
@@ -141,15 +142,18 @@ class Monitor {
       if (summary_) {
         // Drain what is still in flight, then finish: after a good run until every stepped
         // topic holds the run's last step (a sample still being repaired can arrive after
-        // the summary), at most 2 s; after a failed run 100 ms (a fault ends everything
-        // within 2 s, docs/DESIGN.md §3).
+        // the summary), at most 2 s; after a failed run until no batch came for 100 ms, at
+        // most 1 s (each service sends the batch it began when it fails or is aborted; a
+        // fault ends everything within 2 s, docs/DESIGN.md §3).
         const bool ok = summary_->status() == "ok";
-        const auto until = SteadyClock::now() + std::chrono::milliseconds(ok ? 2000 : 100);
+        const auto until = SteadyClock::now() + std::chrono::milliseconds(ok ? 2000 : 1000);
         // The run's last step: a resumed run's steps count from RunConfig.first_step.
         const long long last = config_.first_step() + summary_->steps() - 1;
+        auto quiet_since = SteadyClock::now();
         while (SteadyClock::now() < until) {
-          drain_all();
+          if (drain_all()) quiet_since = SteadyClock::now();
           if (ok && recorded_to(last).empty()) break;
+          if (!ok && seconds_since(quiet_since) >= 0.1) break;
           ws_.wait(active, eprosima::fastrtps::Duration_t(0, 20'000'000));
         }
         if (const std::string missing = recorded_to(last); ok && !missing.empty())
@@ -217,12 +221,14 @@ class Monitor {
     return out;
   }
 
-  // Readers without a writer matched, e.g. "AirframeState reader 0 of 1"; "" when all have one.
+  // Readers without a writer matched, e.g. "batch AirframeState reader 0 of 1"; "" when all have
+  // one.
   std::string unmatched_readers() const {
     std::string out;
     for_each_recording([&out](const auto& r, const auto& t) {
-      append_unmatched(out, endpoint_label(t.topic, Side::kReader).c_str(), r.reader.matched(),
-                       required_matches(t.topic, party::kMonitor, Side::kReader, RunShape{}));
+      append_unmatched(out, endpoint_label(t.batch_topic, Side::kReader).c_str(),
+                       r.reader.matched(),
+                       required_matches(t.batch_topic, party::kMonitor, Side::kReader, RunShape{}));
     });
     return out;
   }
@@ -338,17 +344,22 @@ class Monitor {
     return false;
   }
 
-  void drain_all() {
+  // Records what has come; true if any batch came.
+  bool drain_all() {
     drain_status(true);
-    for_each_recording([this](auto& r, const auto&) {
+    bool any = false;
+    for_each_recording([this, &any](auto& r, const auto&) {
       while (r.reader.take(r.msg)) {
-        // A blade-loads sample whose moment sequences do not match Nb x S converts to no rows.
-        const bool ok = rows_from_idl(r.msg, r.rows) &&
-                        std::all_of(r.rows.begin(), r.rows.end(),
-                                    [](const auto& row) { return fields_finite(row); });
-        if (keep(r.msg.run_id().c_str(), r.msg.step(), ok) && first_time(r.msg.step(), r.last)) {
-          for (const auto& row : r.rows) rec_->record(row);
-          r.last = std::max<long long>(r.last, r.msg.step());
+        any = true;
+        for (const auto& step : r.msg.steps()) {
+          // A blade-loads sample whose moment sequences do not match Nb x S converts to no rows.
+          const bool ok = rows_from_idl(step, r.rows) &&
+                          std::all_of(r.rows.begin(), r.rows.end(),
+                                      [](const auto& row) { return fields_finite(row); });
+          if (keep(step.run_id().c_str(), step.step(), ok) && first_time(step.step(), r.last)) {
+            for (const auto& row : r.rows) rec_->record(row);
+            r.last = std::max<long long>(r.last, step.step());
+          }
         }
       }
     });
@@ -363,6 +374,7 @@ class Monitor {
     heliflex::RunSummary s;
     while (summary_r_.take(s))
       if (s.run_id() == run_id_) summary_ = s;
+    return any;
   }
 
   // The trim's exchange (docs/DESIGN.md §4): trim_points.csv, trim_evaluations.csv (both from
@@ -455,14 +467,14 @@ class Monitor {
                  services, peers_.observers_in(1.0, run_id_), lost.empty() ? "" : " lost " + lost);
   }
 
-  // Samples of the stepped topics that this monitor's readers will never get (a reliable reader:
-  // the writer's 4096-sample history moved past them before a repair got through; a best-effort
-  // reader: any gap), "" when none.
+  // Batches of the stepped topics that this monitor's readers will never get (a reliable reader:
+  // the writer's 32-batch history moved past them before a repair got through; a best-effort
+  // reader: any gap), e.g. "RotorState 2 batches"; "" when none.
   std::string lost_samples() const {
     std::string out;
     for_each_recording([&out](const auto& r, const auto& t) {
       if (const long long n = r.reader.lost(); n > 0)
-        out += fmt::format("{}{} {}", out.empty() ? "" : ", ", t.recorded.idl, n);
+        out += fmt::format("{}{} {} batches", out.empty() ? "" : ", ", t.recorded.idl, n);
     });
     return out;
   }

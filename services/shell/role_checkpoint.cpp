@@ -14,6 +14,9 @@ void RoleLoop::publish_state_before(std::int64_t k) {
   if (!state_w_) return;
   const std::int64_t every = config_.checkpoint_every_steps();
   if (k == 0 ? !saves_trim_ : every == 0 || k % every != 0) return;
+  // The steps before the checkpoint go out first: a process restarted from it computes only the
+  // steps from k on again.
+  send_batches();
   std::string part;
   switch (role_) {
     case Role::kControls:
@@ -139,6 +142,7 @@ std::optional<int> RoleLoop::take_rollback() {
       count_rejected();
       continue;
     }
+    send_batches();  // the steps computed before the rollback (the monitors keep each step once)
     if (const auto rc = load_part(m)) return *rc;
     const std::int64_t k = m.step();
     drain_inputs();

@@ -39,7 +39,8 @@ RoleLoop::RoleLoop(Role role, const CommonCli& cli, double wait_config_s, FaultD
   // each side: every consumer re-requests it, every producer answers re-requests.
   for_each_list_index([&]<std::size_t I>() {
     using P = ListPorts<I>;
-    if (has(P::topic, Side::kWriter)) std::get<I>(outputs_).emplace(node_, P::topic);
+    if (has(P::topic, Side::kWriter))
+      std::get<I>(outputs_).emplace(node_, P::topic, P::batch_topic);
     if constexpr (P::step_input)
       if (has(P::topic, Side::kReader)) add_input(std::get<I>(inputs_), P::topic);
   });
@@ -181,6 +182,7 @@ int RoleLoop::run() {
 }
 
 int RoleLoop::finish(int code, const std::string& why) {
+  send_batches();  // whatever way the run ends, the monitors get every step computed
   if (!why.empty()) spdlog::error("exiting: {}", why);
   if (rejected_ > 0)
     spdlog::warn("rejected {} samples (foreign run, bad step or non-finite)", rejected_);
@@ -188,6 +190,7 @@ int RoleLoop::finish(int code, const std::string& why) {
 }
 
 int RoleLoop::refuse(const std::string& log_line, const std::string& status, int code) {
+  send_batches();  // the steps before the failure, before the status that ends the run
   spdlog::error("{}", log_line);
   status_.set_state(heliflex::SERVICE_ERROR, status);
   wait_for_command(heliflex::CMD_ABORT, 5.0);
@@ -269,6 +272,8 @@ std::string RoleLoop::unmatched_endpoints() const {
       need(port.topic, side, port.matched());
       if constexpr (requires { port.repair; })
         need(repair_of(port.topic), side, port.repair.matched());
+      if constexpr (requires { port.batch; })
+        need(port.batch.topic, side, port.batch.writer.matched());
     };
   };
   for_each_output(port_needs(Side::kWriter));
@@ -300,6 +305,7 @@ std::optional<int> RoleLoop::take_grants() {
       continue;
     }
     if (g.command() == heliflex::CMD_ABORT) {
+      send_batches();
       spdlog::warn("run aborted by the supervisor at step {}", next_k_);
       status_.set_state(heliflex::SERVICE_ERROR, "aborted by supervisor");
       return finish(exit_code::kAborted, "");

@@ -238,6 +238,11 @@ class RoleLoop {
   // reader that never acknowledges, costs nothing when the others have what they need.
   void flush_writers();
 
+  // Writes every recording batch begun (heliflex/batch/<Idl>): before a checkpoint part (so that
+  // a process restarted from it loses no step that is not computed again), at a rollback, and
+  // however the run ends.
+  void send_batches();
+
   Role role_;
   std::string name_;
   double wait_config_s_;

@@ -373,13 +373,21 @@ int RoleLoop::step_loop() {
   return finish(exit_code::kSignal, "stopped by signal");
 }
 
+void RoleLoop::send_batches() {
+  for_each_output([](auto& port) { port.batch.send(); });
+}
+
 void RoleLoop::flush_writers() {
+  send_batches();
   const auto until = SteadyClock::now() + std::chrono::seconds(2);
   const auto slice = 0.02;  // s
   const long long last = n_steps_ - 1;
   auto all_acked = [&] {
     bool all = true;
-    for_each_output([&all](auto& port) { all = port.writer.wait_acked(0.0) && all; });
+    for_each_output([&all](auto& port) {
+      all = port.writer.wait_acked(0.0) && all;
+      all = port.batch.writer.wait_acked(0.0) && all;
+    });
     return all;
   };
   auto observers_have_all = [&] {

@@ -76,12 +76,50 @@ struct InputPort {
   SteadyClock::time_point blocked_since{};
 };
 
+// A recorded topic's batch as its writer fills it (heliflex/batch/<Idl>; docs/DESIGN.md §3
+// "Recording batches"): each step's sample is copied in after it went out on its own topic, and
+// the batch goes out when it holds RECORD_BATCH_STEPS steps, or earlier on send() (a checkpoint,
+// a rollback, the end of the run). Its elements keep their storage from batch to batch (no
+// allocation in a step but at an early send); with no reader matched nothing is written (the
+// topic is VOLATILE: a reader that matches later gets only later batches anyway).
+template <class Batch, class BatchPST>
+struct BatchOutput {
+  static constexpr std::size_t kSteps = heliflex::RECORD_BATCH_STEPS;
+  BatchOutput(Node& n, const char* t) : topic(t), writer(n, t, QosClass::kBatch) {
+    batch.steps().resize(kSteps);
+  }
+  template <class Msg>
+  void add(const Msg& m) {
+    batch.steps()[count] = m;
+    if (++count == kSteps) send();
+  }
+  void send() {
+    if (count == 0) return;
+    if (writer.matched() > 0) {
+      if (count < kSteps) batch.steps().resize(count);
+      const int rc = writer.write_code(batch);
+      if (rc != 0 && ++failed_writes <= 3)
+        spdlog::error("{}: write of a batch failed, code {}", topic, rc);
+      if (count < kSteps) batch.steps().resize(kSteps);
+    }
+    count = 0;
+  }
+  const char* topic;
+  Writer<Batch, BatchPST> writer;
+  Batch batch;
+  std::size_t count = 0;  // steps in the batch so far
+  long long failed_writes = 0;
+};
+
 // A step output as its producer keeps it: the writer, the repair twin, the samples it wrote by
-// step (so that a re-request within the last 512 steps can be answered).
-template <class S, class Msg, class PST>
+// step (so that a re-request within the last 512 steps can be answered), and its batch.
+template <class S, class Msg, class PST, class Batch, class BatchPST>
 struct OutputPort {
-  explicit OutputPort(Node& n, const char* t)
-      : topic(t), writer(n, t, QosClass::kData), repair(n, repair_of(t), QosClass::kRepair) {
+  OutputPort(Node& n, const char* t, const char* batch_topic)
+      : topic(t),
+        writer(n, t, QosClass::kData),
+        repair(n, repair_of(t), QosClass::kRepair),
+        batch(n, batch_topic) {
     history.clear();
     writer.track_matches();  // which processes' readers each has found (a restart's, §7)
     repair.track_matches();
@@ -98,6 +136,7 @@ struct OutputPort {
     if (rc != 0 && ++failed_writes <= 3)
       spdlog::error("{}: write of step {} failed, code {} (readers get it on request)", topic,
                     s.step, rc);
+    batch.add(msg);
   }
   // Answers a re-request from the history; false if step `k` was not computed (yet).
   bool answer(std::int64_t k, const std::string& run_id) {
@@ -113,22 +152,26 @@ struct OutputPort {
   StepRing<S> history;
   Msg msg;
   long long failed_writes = 0;
+  BatchOutput<Batch, BatchPST> batch;
 };
 
 // A recorded topic that is not a step input (RotorState, BladeLoads) as its producer writes it:
-// the writer and its sample, no history and no repair twin.
-template <class Msg, class PST>
+// the writer and its sample, no history and no repair twin; its batch.
+template <class Msg, class PST, class Batch, class BatchPST>
 struct PlainOutput {
-  explicit PlainOutput(Node& n, const char* t) : topic(t), writer(n, t, QosClass::kData) {}
+  PlainOutput(Node& n, const char* t, const char* batch_topic)
+      : topic(t), writer(n, t, QosClass::kData), batch(n, batch_topic) {}
   int matched() const { return writer.matched(); }
   template <class S>
   void write(const S& s, const std::string& run_id) {
     to_idl(s, run_id, msg);
     writer.write(msg);
+    batch.add(msg);
   }
   const char* topic;
   Writer<Msg, PST> writer;
   Msg msg;
+  BatchOutput<Batch, BatchPST> batch;
 };
 
 // The ports of the topic list's entry I (heliflex/topic_list.hpp): a step input has an input
@@ -140,11 +183,14 @@ struct ListPorts {
   using S = typename Topic::sample_type;
   using Msg = typename Topic::idl_type;
   using PST = typename Topic::pubsub_type;
+  using Batch = typename Topic::batch_type;
+  using BatchPST = typename Topic::batch_pubsub_type;
   static constexpr const char* topic = std::get<I>(kDataTopics).topic;
+  static constexpr const char* batch_topic = std::get<I>(kDataTopics).batch_topic;
   static constexpr bool step_input = repair_of(topic) != nullptr;
   using In = std::conditional_t<step_input, std::optional<InputPort<S, Msg, PST>>, std::monostate>;
-  using Out =
-      std::optional<std::conditional_t<step_input, OutputPort<S, Msg, PST>, PlainOutput<Msg, PST>>>;
+  using Out = std::optional<std::conditional_t<step_input, OutputPort<S, Msg, PST, Batch, BatchPST>,
+                                               PlainOutput<Msg, PST, Batch, BatchPST>>>;
 };
 template <class Seq>
 struct ListPortTuples;

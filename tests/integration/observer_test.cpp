@@ -108,6 +108,19 @@ TEST_F(Observers, AnyNumberJoinAndLeaveUnderTheirNames) {
   const auto late_rows = count_lines(dir_ / "late" / "controls.csv");
   EXPECT_GT(late_rows, 100u);
   EXPECT_LT(late_rows, 3500u) << "a late joiner has the steps from when it joined";
+  // It records from the recording batches (idl/README.md "Recording batches"): from a batch's
+  // first step on (32 steps to a batch, none cut short in this run), every step as the full
+  // recording has it.
+  {
+    const std::string late_csv = read_file(dir_ / "late" / "controls.csv");
+    const std::string full_csv = read_file(dir_ / "sim" / "controls.csv");
+    const auto body = late_csv.find('\n') + 1;
+    const long long first_step = std::stoll(late_csv.substr(body));
+    EXPECT_EQ(first_step % 32, 0) << "the late joiner's first step " << first_step;
+    ASSERT_GE(full_csv.size(), late_csv.size() - body);
+    EXPECT_EQ(full_csv.substr(full_csv.size() - (late_csv.size() - body)), late_csv.substr(body))
+        << "the late joiner's rows are the last rows of the full recording";
+  }
   EXPECT_GE(count_lines(dir_ / "leaver" / "controls.csv"), 100u) << "the leaver's rows are kept";
 }
 

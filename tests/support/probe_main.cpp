@@ -43,6 +43,8 @@ struct Session {
       // as it matches, aborted Fast DDS 2.9.1 (assertion 'interval.count() >= 0' in
       // StatefulWriter with disable_positive_acks: a write blocked for > keep_duration).
       w.emplace(node, topic::kControlInputs, QosClass::kData, true);
+      // The same samples as one-step recording batches: what a monitor records from.
+      batch_w.emplace(node, "heliflex/batch/ControlInputs", QosClass::kBatch, true);
     } catch (const std::exception& e) {
       writer_refusal = e.what();
     }
@@ -63,6 +65,8 @@ struct Session {
   Reader<heliflex::AirframeState, heliflex::AirframeStatePubSubType> airframe_r;
   Reader<heliflex::RotorLoads, heliflex::RotorLoadsPubSubType> loads_r;
   std::optional<Writer<heliflex::ControlInputs, heliflex::ControlInputsPubSubType>> w;
+  std::optional<Writer<heliflex::ControlInputsBatch, heliflex::ControlInputsBatchPubSubType>>
+      batch_w;
   std::string writer_refusal;
   std::optional<Writer<heliflex::PilotInput, heliflex::PilotInputPubSubType>> pilot_w;
 };
@@ -91,8 +95,9 @@ int main(int argc, char** argv) {
          "then never matches one remote participant's endpoints (deploy/README.md \"Security\")")
       ->check(CLI::Range(0.0, 600.0));
   app.add_option("--inject", inject,
-                 "write ControlInputs: none, valid (this run, plausible values), foreign-run, "
-                 "bad-step (steps outside the run), nan (this run, non-finite values)")
+                 "write ControlInputs (and each as a one-step heliflex/batch/ControlInputs): "
+                 "none, valid (this run, plausible values), foreign-run, bad-step (steps "
+                 "outside the run), nan (this run, non-finite values)")
       ->check(CLI::IsMember({"none", "valid", "foreign-run", "bad-step", "nan"}));
   std::string inject_pilot = "none";
   app.add_option("--inject-pilot", inject_pilot,
@@ -130,6 +135,7 @@ int main(int argc, char** argv) {
     long long n_steps = 0;
     heliflex::RunConfig cfg;
     heliflex::ControlInputs ci;
+    heliflex::ControlInputsBatch batch;
     heliflex::AirframeState as;
     heliflex::RotorLoads rl;
     const auto t0 = SteadyClock::now();
@@ -185,6 +191,10 @@ int main(int argc, char** argv) {
         if (inject == "valid") c.aux[0] = 1.0e3;  // a different force than the scenario's
         to_idl(c, id, ci);
         if (s.w->write(ci)) ++written;
+        if (s.batch_w && s.batch_w->matched() > 0) {
+          batch.steps().assign(1, ci);
+          s.batch_w->write(batch);
+        }
         ++i;
       }
       if (s.pilot_w && s.pilot_w->matched() > 0) {

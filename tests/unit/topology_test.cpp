@@ -46,6 +46,8 @@ const char* qos_name(QosClass q) {
       return "grant";
     case QosClass::kData:
       return "data";
+    case QosClass::kBatch:
+      return "batch";
     case QosClass::kTrim:
       return "trim";
     case QosClass::kRepair:
@@ -144,17 +146,23 @@ TEST(Topology, RequiredMatchesFollowTheTableAndTheRunsShape) {
   watched.monitors = 2;
   const auto w = Side::kWriter;
   const auto r = Side::kReader;
-  // The step inputs: their consumers, and the monitors the run waits for on data topics only.
+  // The step inputs: their consumers; the monitors the run waits for are counted on the
+  // recording batches only (they record from them), not on the per-step topics.
   EXPECT_EQ(required_matches(topic::kControlInputs, party::kControls, w, plain), 2);
-  EXPECT_EQ(required_matches(topic::kControlInputs, party::kControls, w, watched), 4);
+  EXPECT_EQ(required_matches(topic::kControlInputs, party::kControls, w, watched), 2);
+  EXPECT_EQ(required_matches("heliflex/batch/ControlInputs", party::kControls, w, plain), 0);
+  EXPECT_EQ(required_matches("heliflex/batch/ControlInputs", party::kControls, w, watched), 2);
+  EXPECT_EQ(required_matches("heliflex/batch/RotorState", party::kRotor, w, watched), 2);
+  EXPECT_EQ(required_matches("heliflex/batch/AirframeState", party::kMonitor, r, plain), 1);
+  EXPECT_EQ(required_matches("heliflex/batch/AirframeState", party::kRotor, r, plain), 0);
   EXPECT_EQ(required_matches(topic::kRepairControlInputs, party::kControls, w, watched), 2);
   EXPECT_EQ(required_matches(topic::kAirframeState, party::kAirframe, w, plain), 2);
   EXPECT_EQ(required_matches(topic::kAirframeState, party::kAirframe, w, scas), 3);
   EXPECT_EQ(required_matches(topic::kRepairAirframeState, party::kAirframe, w, plain), 1);
   EXPECT_EQ(required_matches(topic::kRepairAirframeState, party::kAirframe, w, scas), 2);
-  EXPECT_EQ(required_matches(topic::kRotorLoads, party::kRotor, w, watched), 3);
+  EXPECT_EQ(required_matches(topic::kRotorLoads, party::kRotor, w, watched), 1);
   EXPECT_EQ(required_matches(topic::kRotorState, party::kRotor, w, plain), 0);
-  EXPECT_EQ(required_matches(topic::kRotorState, party::kRotor, w, watched), 2);
+  EXPECT_EQ(required_matches(topic::kRotorState, party::kRotor, w, watched), 0);
   EXPECT_EQ(required_matches(topic::kAirframeState, party::kRotor, r, plain), 1);
   // The controls read the airframe state only with SCAS.
   EXPECT_EQ(required_matches(topic::kAirframeState, party::kControls, r, plain), 0);
@@ -186,7 +194,7 @@ TEST(Topology, RequiredMatchesFollowTheTableAndTheRunsShape) {
   live.live = true;
   EXPECT_EQ(required_matches(topic::kPilotInput, party::kControls, r, live), 0);
   EXPECT_EQ(required_matches(topic::kPilotInput, party::kPilot, w, live), 1);
-  EXPECT_EQ(required_matches(topic::kBladeLoads, party::kMonitor, r, plain), 1);
+  EXPECT_EQ(required_matches("heliflex/batch/BladeLoads", party::kMonitor, r, plain), 1);
   static_assert(required_matches(topic::kControlInputs, party::kControls, Side::kWriter, {}) == 2);
   EXPECT_EQ(endpoint_label(topic::kRepairRotorLoads, w), "repair RotorLoads writer");
   EXPECT_EQ(endpoint_label(topic::kResumeState, r), "ResumeState reader");

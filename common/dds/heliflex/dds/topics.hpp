@@ -13,19 +13,23 @@
 
 namespace heliflex::dds {
 
-template <class Idl, class PubSub, class Sample>
+template <class Idl, class PubSub, class Sample, class Batch, class BatchPubSub>
 struct DataTopic {
   using idl_type = Idl;
   using pubsub_type = PubSub;
   using sample_type = Sample;
-  const char* topic;  // "heliflex/<Idl>"
+  using batch_type = Batch;  // <Idl>Batch: RECORD_BATCH_STEPS samples of the topic
+  using batch_pubsub_type = BatchPubSub;
+  const char* topic;        // "heliflex/<Idl>"
+  const char* batch_topic;  // "heliflex/batch/<Idl>"
   RecordedTopic recorded;
   static constexpr std::size_t index = recorded_index<Sample>;
 };
 
 #define HELIFLEX_DATA_TOPIC_(Idl, Sample, file, writer, readers, step_input, past, opt) \
-  DataTopic<heliflex::Idl, heliflex::Idl##PubSubType, Sample>{                          \
-      "heliflex/" #Idl, kRecordedTopics[recorded_index<Sample>]},
+  DataTopic<heliflex::Idl, heliflex::Idl##PubSubType, Sample, heliflex::Idl##Batch,     \
+            heliflex::Idl##BatchPubSubType>{"heliflex/" #Idl, "heliflex/batch/" #Idl,   \
+                                            kRecordedTopics[recorded_index<Sample>]},
 inline constexpr auto kDataTopics = std::tuple{HELIFLEX_RECORDED_TOPICS(HELIFLEX_DATA_TOPIC_)};
 #undef HELIFLEX_DATA_TOPIC_
 
@@ -41,7 +45,9 @@ static_assert([] {
   std::apply(
       [&](const auto&... t) {
         ((ok = ok && detail::find_route(t.topic) &&
-               detail::find_route(t.topic)->qos == QosClass::kData),
+               detail::find_route(t.topic)->qos == QosClass::kData &&
+               detail::find_route(t.batch_topic) &&
+               detail::find_route(t.batch_topic)->qos == QosClass::kBatch),
          ...);
       },
       kDataTopics);

@@ -43,6 +43,7 @@ enum class QosClass {
   kState,   // RELIABLE, TRANSIENT_LOCAL, KEEP_LAST 1 per instance: config, status, results
   kGrant,   // RELIABLE, VOLATILE, KEEP_LAST 4: step grants
   kData,    // RELIABLE, VOLATILE, KEEP_LAST 1024: lockstep data (writers never block)
+  kBatch,   // RELIABLE, VOLATILE, KEEP_LAST 32: recording batches (32 steps per sample)
   kTrim,    // RELIABLE, VOLATILE, KEEP_LAST 16: trim requests and evaluations
   kRepair,  // RELIABLE, VOLATILE, KEEP_LAST 16: step-input re-requests and their answers
   kPilot    // RELIABLE, VOLATILE, KEEP_LAST 1: the pilot's newest controls (not stepped)
@@ -78,8 +79,10 @@ struct TopicRoute {
 };
 
 // Who writes and reads what. A monitor reads every topic of the run but the checkpoint parts,
-// the step-input repairs and re-requests; it writes only its own status. The recorded topics'
-// rows (the topic list) come first, then their repair twins, then the rest.
+// the step-input repairs and re-requests; it writes only its own status. It records the
+// recorded topics from their batches (heliflex/batch/<Idl>); an observer may read their
+// per-step samples too. The recorded topics' rows (the topic list) come first, then their
+// repair twins, then their batches, then the rest.
 namespace detail {
 inline constexpr TopicRoute kOtherRoutes[] = {
     {topic::kRunConfig, "RunConfig", QosClass::kState, party::kSupervisor,
@@ -121,15 +124,24 @@ inline constexpr std::size_t kRepairCount = [] {
   for (const auto& r : kRecordedRoutes) n += r.repair != nullptr;
   return n;
 }();
+// A recorded topic's batch: the same writer, the monitors its only readers.
+#define HELIFLEX_BATCH_ROUTE_(Idl, Sample, file, writer, readers, step_input, past, opt) \
+  TopicRoute{"heliflex/batch/" #Idl, #Idl "Batch", QosClass::kBatch, (writer), party::kMonitor},
+inline constexpr TopicRoute kBatchRoutes[] = {HELIFLEX_RECORDED_TOPICS(HELIFLEX_BATCH_ROUTE_)};
+#undef HELIFLEX_BATCH_ROUTE_
 // The table: the recorded topics, their repair twins (same type, reliable, written only on
-// request by the topic's writers, read by its readers among the services), the rest.
+// request by the topic's writers, read by its readers among the services), their batches, the
+// rest.
 constexpr auto build_topology() {
-  std::array<TopicRoute, std::size(kRecordedRoutes) + kRepairCount + std::size(kOtherRoutes)> t{};
+  std::array<TopicRoute, std::size(kRecordedRoutes) + kRepairCount + std::size(kBatchRoutes) +
+                             std::size(kOtherRoutes)>
+      t{};
   std::size_t i = 0;
   for (const auto& r : kRecordedRoutes) t[i++] = r;
   for (const auto& r : kRecordedRoutes)
     if (r.repair)
       t[i++] = {r.repair, r.type, QosClass::kRepair, r.writers, r.readers & party::kServices};
+  for (const auto& r : kBatchRoutes) t[i++] = r;
   for (const auto& r : kOtherRoutes) t[i++] = r;
   return t;
 }
@@ -144,7 +156,7 @@ struct RunShape {
   bool scas = false;         // controls.scas: the controls read the airframe state (and its
                              // repairs) and write re-requests for it
   bool live = false;         // controls.source live: the controls read PilotInput
-  int monitors = 0;          // RunConfig.monitors_required: readers every data writer waits for
+  int monitors = 0;          // RunConfig.monitors_required: readers every batch writer waits for
 };
 
 enum class Side { kWriter, kReader };
@@ -188,8 +200,8 @@ constexpr bool takes_part(std::string_view topic, unsigned party, Side side, con
 // How many remote endpoints the endpoint of `party` on `topic` must match before the run may
 // start: one for every other party at the other end that takes part in this run (a party that
 // both writes and reads a topic matches itself too), `monitors` for the monitors on the
-// lockstep data topics (QosClass::kData) and none elsewhere, none for a pilot (it may join
-// later). 0 when `party` has no such endpoint.
+// recording batches (QosClass::kBatch) and none elsewhere (an observer of the per-step topics
+// may come and go), none for a pilot (it may join later). 0 when `party` has no such endpoint.
 constexpr int required_matches(std::string_view topic, unsigned party, Side side,
                                const RunShape& s) {
   if (!takes_part(topic, party, side, s)) return 0;
@@ -199,7 +211,7 @@ constexpr int required_matches(std::string_view topic, unsigned party, Side side
   for (const auto& p : party::kAll) {
     if (p.bit == party::kPilot || !takes_part(topic, p.bit, other, s)) continue;
     if (p.bit == party::kMonitor)
-      n += r->qos == QosClass::kData ? s.monitors : 0;
+      n += r->qos == QosClass::kBatch ? s.monitors : 0;
     else
       n += 1;
   }
