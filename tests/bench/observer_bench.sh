@@ -105,14 +105,18 @@ one_run() {  # one_run CONDITION OUT -> prints the CTR
   "$bin/heliflex-supervisor" --domain "$d" --scenario "$sc" --out "$out" "${req[@]}" >"$out/supervisor.log" 2>&1 &
   local sup=$! sampler=""
   # The observer's own CPU time during the run (user + system clock ticks, from the run's start
-  # to its end or the observer's death), sampled every 50 ms.
+  # to its end or the observer's death), sampled every 0.2 s with shell builtins only: the
+  # sampler of awk and date every 50 ms that this was before took CPU from the run in the
+  # observed conditions alone (about 15 % of the main job's CTR on the 2-core machine,
+  # 2026-12-22).
   if [ -n "$obs" ]; then
-    local t0 s0
-    t0="$(ticks "$obs")"
-    s0="$(date +%s.%N)"
-    (while kill -0 "$sup" 2>/dev/null; do
-       t="$(ticks "$obs")" && [ -n "$t" ] && echo "$((t - t0)) $(awk -v a="$(date +%s.%N)" -v b="$s0" 'BEGIN { print a - b }')" >"$out/observer_ticks"
-       sleep 0.05
+    (t0=""; s0="$EPOCHREALTIME"
+     while kill -0 "$sup" 2>/dev/null; do
+       if read -r -a st < "/proc/$obs/stat" 2>/dev/null; then
+         t=$((st[13] + st[14])); [ -z "$t0" ] && t0=$t
+         echo "$((t - t0)) $(( (${EPOCHREALTIME/./} - ${s0/./}) / 1000 ))e-3" >"$out/observer_ticks"
+       fi
+       sleep 0.2
      done) &
     sampler=$!
   fi
