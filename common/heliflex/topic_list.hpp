@@ -1,8 +1,9 @@
 // The recorded lockstep topics, listed once (docs/DESIGN.md §3 "The topic list"; idl/README.md
 // "Topics and QoS"). Everything that handles them by topic expands this list instead of naming
-// them: the recorder's files and their --record names (recorder.hpp), the DDS routes and step-input
-// repair twins of kTopology, the IDL conversions and the monitor's readers (heliflex/dds/
-// topics.hpp). Adding a recorded topic is: its IDL type, its sample struct with its field list
+// them: the recorder's files and their --record names (recorder.hpp), the DDS routes, step-input
+// repair twins and recording batches (heliflex/batch/<Idl>) of kTopology, the IDL conversions,
+// the role shell's ports and the monitor's readers (heliflex/dds/topics.hpp). Adding a recorded
+// topic is: its IDL type and its <Idl>Batch, its sample struct with its field list
 // (messages.hpp), a line here, and, where it cannot follow from the field list, its conversion.
 //
 //   F(Idl, Sample, file, writer, readers, step_input, steps_past_last, optional)

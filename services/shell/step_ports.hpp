@@ -162,10 +162,13 @@ struct PlainOutput {
   PlainOutput(Node& n, const char* t, const char* batch_topic)
       : topic(t), writer(n, t, QosClass::kData), batch(n, batch_topic) {}
   int matched() const { return writer.matched(); }
+  // With no reader matched (no outside reader; the monitors read the batch) the per-step
+  // sample is not written: nobody would get it (VOLATILE), and its serialisation (and with
+  // security its encryption) would be spent on the rotor's step for nothing.
   template <class S>
   void write(const S& s, const std::string& run_id) {
     to_idl(s, run_id, msg);
-    writer.write(msg);
+    if (writer.matched() > 0) writer.write(msg);
     batch.add(msg);
   }
   const char* topic;

@@ -112,7 +112,7 @@ one_run() {  # one_run CONDITION OUT -> prints the CTR
   if [ -n "$obs" ]; then
     (t0=""; s0="$EPOCHREALTIME"
      while kill -0 "$sup" 2>/dev/null; do
-       if read -r -a st < "/proc/$obs/stat" 2>/dev/null; then
+       if { read -r -a st < "/proc/$obs/stat"; } 2>/dev/null; then
          t=$((st[13] + st[14])); [ -z "$t0" ] && t0=$t
          echo "$((t - t0)) $(( (${EPOCHREALTIME/./} - ${s0/./}) / 1000 ))e-3" >"$out/observer_ticks"
        fi
