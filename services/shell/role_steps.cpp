@@ -392,7 +392,9 @@ void RoleLoop::flush_writers() {
   };
   auto observers_have_all = [&] {
     for (const auto& [name, p] : peers_.observers())
-      if (p.run_id == run_id_ && p.step < last && p.alive(0.5)) return false;
+      // Present as the supervisor counts observers (heartbeat within 1 s): a monitor a few
+      // heartbeats late on a loaded machine still needs the last batches.
+      if (p.run_id == run_id_ && p.step < last && p.alive(1.0)) return false;
     return true;
   };
   while (!all_acked()) {

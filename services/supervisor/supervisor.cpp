@@ -805,8 +805,12 @@ class Supervisor {
             p->alive(live_s))
           waiting_for += (waiting_for.empty() ? "" : ", ") + name;
       }
+      // An observer is waited for while it counts as present (kObserverSilenceS; after a
+      // fault 0.5 s, as the services): a monitor that still records the last batches on a
+      // loaded machine may be a few heartbeats late (seen: reported READY at step 3902 of 3999
+      // with six monitors and a build beside, when this was 0.5 s for a good run too).
       for (const auto& [name, p] : peers_.observers())
-        if (p.run_id == run_id_ && !done_with_run(p) && p.alive(0.5))
+        if (p.run_id == run_id_ && !done_with_run(p) && p.alive(err ? 0.5 : kObserverSilenceS))
           waiting_for += (waiting_for.empty() ? "" : ", ") + name;
       if (waiting_for.empty() || SteadyClock::now() > until) break;
       if (seconds_since(last_grant_sent_) > 0.1) grant(completed_, cmd);
