@@ -12,7 +12,7 @@ target_compile_options(heliflex_models PRIVATE ${HELIFLEX_WARNINGS})
 # heliflex_shell: the DDS shells that run the models (the role service of rotor, airframe and
 # controls, and the conversions between the model structs and the IDL types).
 add_library(heliflex_shell shell/trim_convert.cpp shell/role_service.cpp shell/role_loop.cpp
-  shell/role_steps.cpp shell/role_trim.cpp shell/role_checkpoint.cpp)
+  shell/role_steps.cpp shell/role_trim.cpp shell/role_checkpoint.cpp shell/role_models.cpp)
 target_include_directories(heliflex_shell PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/shell)
 target_link_libraries(heliflex_shell PUBLIC heliflex_dds heliflex_models)
 target_compile_options(heliflex_shell PRIVATE ${HELIFLEX_WARNINGS})

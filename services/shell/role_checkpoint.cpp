@@ -5,7 +5,6 @@
 #include <thread>
 
 #include "heliflex/errors.hpp"
-#include "heliflex/run_checkpoint.hpp"
 #include "role_loop.hpp"
 
 namespace heliflex::dds::role_shell {
@@ -17,18 +16,7 @@ void RoleLoop::publish_state_before(std::int64_t k) {
   // The steps before the checkpoint go out first: a process restarted from it computes only the
   // steps from k on again.
   send_batches();
-  std::string part;
-  switch (role_) {
-    case Role::kControls:
-      part = controls_part(*controls_);
-      break;
-    case Role::kRotor:
-      part = rotor_part(*rotor_);
-      break;
-    case Role::kAirframe:
-      part = airframe_part(*airframe_, current_airframe_);
-      break;
-  }
+  const std::string part = model_->part();
   state_msg_.run_id(run_id_);
   state_msg_.service(name_);
   state_msg_.step(k);
@@ -80,21 +68,10 @@ std::optional<int> RoleLoop::load_part(const heliflex::ModelState& m) {
   const std::string part(m.state().begin(), m.state().end());
   const std::string what = fmt::format("ResumeState of step {} for {}", m.step(), name_);
   try {
-    switch (role_) {
-      case Role::kControls:
-        load_controls_part(part, what, *controls_);
-        break;
-      case Role::kRotor:
-        load_rotor_part(part, what, *rotor_);
-        break;
-      case Role::kAirframe:
-        load_airframe_part(part, what, *airframe_, current_airframe_);
-        break;
-    }
+    model_->load_part(part, what);
   } catch (const ConfigError& e) {
     return refuse(e.what(), e.what());
   }
-  part_loaded_ = true;
   // The grants seen so far are of the steps before the part: a restarted process received
   // the grants sent before the fault was known, and with them published its first state
   // before the others had rolled back (they dropped it as an old step, CI under load). From
@@ -107,9 +84,9 @@ void RoleLoop::wait_for_restarted_readers() {
   const unsigned me = role_party(role_);
   const auto reached = [&] {
     peers_.poll();
-    for (const Role other : {Role::kRotor, Role::kAirframe, Role::kControls}) {
-      const unsigned them = role_party(other);
-      const auto* p = them == me ? nullptr : peers_.newest_participant(role_name(other));
+    for (const RoleInfo& other : kRoles) {
+      const unsigned them = other.party;
+      const auto* p = them == me ? nullptr : peers_.newest_participant(other.name);
       if (!p) continue;
       bool all = true;
       for_each_step_output([&](const auto& port) {

@@ -131,18 +131,7 @@ int RoleLoop::run() {
     // The models start from parts the supervisor sends: a resumed run's, a restart's, or
     // a saved trim's (trim.from, at step 0).
     takes_part_ = join_step_ > 0 || config_.join_service() == name_ || !scenario_.trim_from.empty();
-    switch (role_) {
-      case Role::kControls:
-        controls_ = make_controls_model(scenario_);
-        break;
-      case Role::kRotor:
-        rotor_ = make_rotor_model(scenario_);
-        rotor_out_ = rotor_->make_output();
-        break;
-      case Role::kAirframe:
-        airframe_ = make_airframe_model(scenario_);
-        break;
-    }
+    model_ = make_role_model(role_, scenario_);
     // The run's conditional edges of the topic table, and this role's endpoints on them.
     shape_.trim = scenario_.trim_type != "none";
     shape_.model_state = config_.checkpoint_every_steps() > 0 || saves_trim_;
@@ -150,6 +139,7 @@ int RoleLoop::run() {
     shape_.scas = scenario_.scas;
     shape_.live = scenario_.controls_source == ControlSource::kLive;
     shape_.monitors = config_.monitors_required();
+    releases_steps_ = takes_part(topic::kControlInputs, role_party(role_), Side::kWriter, shape_);
     add_run_endpoints();
   } catch (const ConfigError& e) {
     return refuse(std::string("run config refused: ") + e.what(), e.what());

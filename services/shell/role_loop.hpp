@@ -21,22 +21,10 @@
 #include "heliflex/dds/topology.hpp"
 #include "heliflex/dds/trim_convert.hpp"
 #include "heliflex/errors.hpp"
-#include "heliflex/models.hpp"
+#include "role_models.hpp"
 #include "step_ports.hpp"
 
 namespace heliflex::dds::role_shell {
-
-inline unsigned role_party(Role r) {
-  switch (r) {
-    case Role::kRotor:
-      return party::kRotor;
-    case Role::kAirframe:
-      return party::kAirframe;
-    case Role::kControls:
-      return party::kControls;
-  }
-  return 0;
-}
 
 class RoleLoop {
  public:
@@ -279,10 +267,9 @@ class RoleLoop {
   bool restart_on_ = false;      // RunConfig.restart_on_fault > 0
   long restarts_ = 0;            // the run's restarts this process rolled back for or joined at
   bool waiting_noted_ = false;
-  bool saves_trim_ = false;   // sends its part of RUN/trim.ckpt before step 0
-  RunShape shape_;            // the run's conditional edges of the topic table, from its config
-  bool takes_part_ = false;   // starts from a part the supervisor sends (ResumeState)
-  bool part_loaded_ = false;  // its model (and the airframe's sample) came from a part
+  bool saves_trim_ = false;  // sends its part of RUN/trim.ckpt before step 0
+  RunShape shape_;           // the run's conditional edges of the topic table, from its config
+  bool takes_part_ = false;  // starts from a part the supervisor sends (ResumeState)
   heliflex::ModelState state_msg_, rollback_msg_;
   std::optional<Reader<heliflex::TrimEvaluation, heliflex::TrimEvaluationPubSubType>> trim_eval_r_;
   fdds::WaitSet ws_;
@@ -304,7 +291,10 @@ class RoleLoop {
   double slot_s_ = 0;                 // wall seconds per step when paced
   SteadyClock::time_point anchor_{};  // paced: start of step 0's slot, on this host's clock
 
-  std::unique_ptr<ControlsModel> controls_;
+  std::unique_ptr<RoleModel> model_;  // this role's (role_models.hpp)
+  // This role releases each step (the writer of ControlInputs, the first of the step's order):
+  // in a paced run at the step's wall-clock slot.
+  bool releases_steps_ = false;
   // Live controls (controls.source: live).
   std::optional<Reader<heliflex::PilotInput, heliflex::PilotInputPubSubType>> pilot_r_;
   heliflex::PilotInput pilot_msg_;
@@ -312,10 +302,6 @@ class RoleLoop {
   SteadyClock::time_point last_pilot_at_{};
   std::string pilot_source_;
   const char* pilot_note_ = kNoPilotYet;
-  std::unique_ptr<RotorModel> rotor_;
-  std::unique_ptr<AirframeModel> airframe_;
-  RotorOutput rotor_out_;
-  AirframeSample current_airframe_;
 };
 
 }  // namespace heliflex::dds::role_shell

@@ -13,18 +13,6 @@
 
 namespace heliflex::dds {
 
-const char* role_name(Role r) {
-  switch (r) {
-    case Role::kRotor:
-      return "rotor";
-    case Role::kAirframe:
-      return "airframe";
-    case Role::kControls:
-      return "controls";
-  }
-  return "?";
-}
-
 int run_role_service(Role role, int argc, char** argv, void (*extra_options)(CLI::App&)) {
   const std::string name = role_name(role);
   CLI::App app{"heliflex " + name + " service: joins a run on the DDS domain and steps the " +
@@ -34,8 +22,7 @@ int run_role_service(Role role, int argc, char** argv, void (*extra_options)(CLI
   CommonCli cli;
   // The rotor and the airframe are the step's critical path (placement.hpp); SCHED_FIFO 50 for
   // paced runs, above the supervisor's 40.
-  cli.add(app, role == Role::kControls ? PlacementClass::kOther : PlacementClass::kCriticalPath,
-          50);
+  cli.add(app, role_info(role).placement, 50);
   double wait_config_s = 60.0;
   app.add_option("--wait-config-s", wait_config_s,
                  "how long to wait for a run config from the supervisor (s)")
@@ -48,13 +35,23 @@ int run_role_service(Role role, int argc, char** argv, void (*extra_options)(CLI
                  "service reads; the controls read AirframeState with controls.scas); repeatable")
       ->type_name("TOPIC@STEP");
   return program_main(app, argc, argv, name, cli.log_level, [&]() -> int {
+    // The step inputs this role reads (the topic table; the SCAS edges included), e.g.
+    // "ControlInputs, AirframeState".
+    RunShape any;
+    any.scas = true;
+    const auto reads_input = [&](const std::string& t) {
+      const std::string topic = "heliflex/" + t;
+      return repair_of(topic) != nullptr && takes_part(topic, role_party(role), Side::kReader, any);
+    };
+    std::string inputs;
+    for (const auto& r : kTopology)
+      if (r.repair && reads_input(r.type))
+        inputs += (inputs.empty() ? "" : ", ") + std::string(r.type);
     role_shell::FaultDrops drops;
     for (const std::string& spec : drop_specs) {
       const auto at = spec.find('@');
       const std::string t = spec.substr(0, at);
-      const bool reads = (t == "ControlInputs" && role != Role::kControls) ||
-                         (t == "AirframeState" && role != Role::kAirframe) ||
-                         (t == "RotorLoads" && role == Role::kAirframe);
+      const bool reads = reads_input(t);
       long long step = -1;
       if (at != std::string::npos) {
         try {
@@ -69,10 +66,7 @@ int run_role_service(Role role, int argc, char** argv, void (*extra_options)(CLI
         spdlog::error(
             "--fault-drop-input '{}': expected TOPIC@STEP with a step >= 0 and a topic "
             "the {} service reads ({})",
-            spec, name,
-            role == Role::kRotor      ? "ControlInputs, AirframeState"
-            : role == Role::kAirframe ? "ControlInputs, RotorLoads"
-                                      : "AirframeState, with controls.scas");
+            spec, name, inputs);
         return exit_code::kConfig;
       }
       drops.drops.emplace_back(t, step);

@@ -126,56 +126,23 @@ SteadyClock::time_point RoleLoop::slot_start(std::int64_t k) const {
 bool RoleLoop::compute() {
   bool progress = false;
   const double dt = config_.dt();
-  if (role_ == Role::kAirframe && !initial_published_ && grant_until_ >= 0) {
-    // A resumed or restarted run, or one from a saved trim, starts from the part's sample.
-    if (!part_loaded_) current_airframe_ = airframe_->initial_state(config_.t0());
-    out<AirframeSample>()->write(current_airframe_, run_id_);
+  if (!initial_published_ && grant_until_ >= 0) {
     initial_published_ = true;
-    progress = true;
+    progress = model_->write_initial(outputs_, run_id_, config_.t0());
   }
   while (next_k_ <= grant_until_ && next_k_ < n_steps_) {
     const std::int64_t k = next_k_;
     const double t = config_.t0() + static_cast<double>(k) * dt;
     const auto t_start = SteadyClock::now();
-    if (role_ == Role::kControls) {
-      // Paced: step k is released at its wall-clock slot (behind it: at once, catching up).
-      if (paced_ && t_start < slot_start(k)) break;
-      if (auto& airframe_in = in<AirframeSample>()) {  // SCAS: rate feedback from this step's
-        const AirframeSample* a = airframe_in->ring.get(k);
-        if (!a) break;
-        publish_state_before(k);
-        controls_->set_airframe(*a);
-      } else {
-        publish_state_before(k);
-      }
-      if (pilot_r_) take_pilot_input(t_start);
-      out<ControlSample>()->write(controls_->inputs(k, t), run_id_);
-    } else if (role_ == Role::kRotor) {
-      const ControlSample* c = in<ControlSample>()->ring.get(k);
-      const AirframeSample* a = in<AirframeSample>()->ring.get(k);
-      if (!c || !a) break;
-      publish_state_before(k);
-      rotor_->step(*c, *a, k, t, dt, rotor_out_);
-      if (!all_finite(rotor_out_.loads)) throw DivergedError(k, t, "the rotor's loads are");
-      if (const std::string p = rotor_->validity_problem(); !p.empty())
-        throw rotor_left_validity(p, k, t);
-      out<RotorLoadsSample>()->write(rotor_out_.loads, run_id_);  // the critical path first
-      out<RotorStateSample>()->write(rotor_out_.state, run_id_);
-      if (!rotor_out_.blade_loads.empty())
-        out<BladeLoadsSample>()->write(rotor_out_.blade_loads, run_id_);
-    } else {
-      const ControlSample* c = in<ControlSample>()->ring.get(k);
-      const RotorLoadsSample* l = in<RotorLoadsSample>()->ring.get(k);
-      if (!c || !l) break;
-      publish_state_before(k);
-      current_airframe_ = airframe_->step(*c, *l, k, t, dt);
-      if (!all_finite(current_airframe_)) throw DivergedError(k, t, "the airframe's state is");
-      out<AirframeSample>()->write(current_airframe_, run_id_);
-      // Published first, so that every observer has the contact step.
-      if (on_ground(current_airframe_.position[2], scenario_.ground_elevation_m))
-        throw ground_contact(current_airframe_.position[2], scenario_.ground_elevation_m,
-                             current_airframe_.step, current_airframe_.t);
-    }
+    // Paced: the role that releases the steps releases step k at its wall-clock slot (behind
+    // it: at once, catching up).
+    if (releases_steps_ && paced_ && t_start < slot_start(k)) break;
+    bool inputs_there = true;
+    for_each_input([&](const auto& port) { inputs_there = inputs_there && port.ring.get(k); });
+    if (!inputs_there) break;
+    publish_state_before(k);
+    if (pilot_r_) take_pilot_input(t_start);
+    model_->step(inputs_, outputs_, run_id_, k, t, dt);
     status_.set_step(
         k, t, std::chrono::duration<double, std::micro>(SteadyClock::now() - t_start).count());
     ++next_k_;
@@ -200,7 +167,7 @@ void RoleLoop::take_pilot_input(SteadyClock::time_point now) {
       pilot_source_ = pilot_msg_.source();
       spdlog::info("flying the pilot input of '{}'", pilot_source_);
     }
-    controls_->set_pilot(p);
+    model_->set_pilot(p);
     last_pilot_at_ = now;
     have_pilot_ = true;
   }
@@ -257,29 +224,25 @@ std::chrono::microseconds RoleLoop::request_missing() {
     }
     sleep = std::min(sleep, std::chrono::duration_cast<std::chrono::microseconds>(kRepairAfter));
   };
-  if (role_ == Role::kControls) {
-    // Paced: the next step is released at its slot. With SCAS the airframe state of the step
-    // is an input too, due from then on.
-    const bool slot_come = !paced_ || now >= slot_start(next_k_);
-    if (paced_ && !slot_come)
-      sleep = std::chrono::duration_cast<std::chrono::microseconds>(slot_start(next_k_) - now);
-    if (auto& airframe_in = in<AirframeSample>())
-      check(*airframe_in, airframe_in->ring.get(next_k_) != nullptr, slot_come,
-            paced_ ? slot_start(next_k_) : SteadyClock::time_point{});
-    return sleep;
-  }
-  auto& controls_in = *in<ControlSample>();
-  const bool have_controls = controls_in.ring.get(next_k_) != nullptr;
-  // The other input: the airframe state for the rotor, the rotor loads for the airframe.
-  const auto check_other = [&](auto& port) {
-    if (!critical_input(port.topic)) return;
-    const bool have_other = port.ring.get(next_k_) != nullptr;
-    // Controls in a paced run are due at their slot, not before.
-    check(controls_in, have_controls, have_other,
-          paced_ ? slot_start(next_k_) : SteadyClock::time_point{});
-    check(port, have_other, have_controls, SteadyClock::time_point{});
-  };
-  for_each_input(check_other);
+  // The role that releases the steps: the next one at its slot in a paced run, and its inputs
+  // (with SCAS the airframe state of the step) are due from then on.
+  const bool slot_come = !releases_steps_ || !paced_ || now >= slot_start(next_k_);
+  if (!slot_come)
+    sleep = std::chrono::duration_cast<std::chrono::microseconds>(slot_start(next_k_) - now);
+  // An input is overdue once every other input of the step is there (and the step's slot has
+  // come); the controls of a paced run, and every input of the role that releases the steps,
+  // are due at the step's slot, not before.
+  const auto paced_due = paced_ ? slot_start(next_k_) : SteadyClock::time_point{};
+  for_each_input([&](auto& port) {
+    bool others_present = slot_come;
+    for_each_input([&](const auto& other) {
+      if (static_cast<const void*>(&other) != static_cast<const void*>(&port))
+        others_present = others_present && other.ring.get(next_k_) != nullptr;
+    });
+    const bool at_slot = releases_steps_ || !critical_input(port.topic);
+    check(port, port.ring.get(next_k_) != nullptr, others_present,
+          at_slot ? paced_due : SteadyClock::time_point{});
+  });
   return sleep;
 }
 

@@ -13,15 +13,12 @@ bool RoleLoop::reject_trim_sample(const std::string& run_id, bool finite) {
 }
 
 std::optional<int> RoleLoop::trim_loop() {
-  std::optional<RotorTrimHold> rotor_hold;
-  std::optional<AirframeTrimHold> airframe_hold;
-  if (role_ == Role::kRotor) rotor_hold.emplace(scenario_, *rotor_);
-  if (role_ == Role::kAirframe) airframe_hold.emplace(scenario_);
-  std::map<long long, TrimPointSpec> waiting;  // airframe: points without the rotor's answer
+  // A role that reads the points answers each (the rotor at once; one that reads the rotor's
+  // evaluations too, the airframe, once the rotor's answer to the point is there).
+  if (trim_point_r_) model_->start_trim(scenario_);
+  std::map<long long, TrimPointSpec> waiting;  // points without the rotor's answer yet
   std::map<long long, RotorHeld> rotor_answers;
   long long last_point = 0, evaluations = 0;
-  double tail_inflow = 0;
-  RotorHeld last_rotor;  // the rotor's answer of the last evaluation (the flight's start)
   heliflex::TrimResult result;
   heliflex::TrimPoint point;
   heliflex::TrimEvaluation eval;
@@ -35,22 +32,14 @@ std::optional<int> RoleLoop::trim_loop() {
         continue;
       }
       TrimSolution t = from_idl(result);
-      t.tail_inflow = tail_inflow;
-      t.rotor_force = last_rotor.force;
-      t.rotor_moment = last_rotor.moment;
+      const RotorHeld none;  // what a role that saw no rotor answer knows of the last one
+      t.tail_inflow = 0;
+      t.rotor_force = none.force;
+      t.rotor_moment = none.moment;
+      model_->complete_trim(t);
       const Scenario trimmed = scenario_;
       scenario_ = flight_scenario(scenario_, t);
-      switch (role_) {
-        case Role::kControls:
-          controls_ = make_controls_model(scenario_);
-          break;
-        case Role::kRotor:
-          rotor_->set_time_offset(rotor_hold->time_s());
-          break;
-        case Role::kAirframe:
-          airframe_ = make_trimmed_airframe(trimmed, scenario_, t);
-          break;
-      }
+      model_->fly_from_trim(trimmed, scenario_, t);
       spdlog::info("trim result after {} evaluations here: flying from the trim", evaluations);
       return std::nullopt;
     }
@@ -61,12 +50,11 @@ std::optional<int> RoleLoop::trim_loop() {
       last_point = point.eval_id();
       ++evaluations;
       const TrimPointSpec p = from_idl(point);
-      if (rotor_hold) {
-        const RotorHeld r = rotor_hold->evaluate(p, point.eval_id());
-        to_idl(r, run_id_, point.eval_id(), eval);
-        trim_eval_w_->write(eval);
-      } else {
+      if (trim_eval_r_) {
         waiting[point.eval_id()] = p;
+      } else {
+        model_->evaluate_trim(p, point.eval_id(), nullptr, run_id_, eval);
+        trim_eval_w_->write(eval);
       }
     }
     while (trim_eval_r_ && trim_eval_r_->take(eval)) {
@@ -80,10 +68,7 @@ std::optional<int> RoleLoop::trim_loop() {
         ++it;
         continue;
       }
-      const AirframeHeld h = airframe_hold->evaluate(it->second, a->second);
-      tail_inflow = h.tail_inflow;
-      last_rotor = a->second;
-      to_idl(h, run_id_, it->first, eval);
+      model_->evaluate_trim(it->second, it->first, &a->second, run_id_, eval);
       trim_eval_w_->write(eval);
       rotor_answers.erase(a);
       it = waiting.erase(it);

@@ -18,6 +18,7 @@
 
 #include "heliflex/dds/convert.hpp"
 #include "heliflex/dds/node.hpp"
+#include "heliflex/dds/service_base.hpp"
 #include "heliflex/dds/topics.hpp"
 #include "heliflex/dds/topology.hpp"
 #include "heliflex/messages.hpp"
