@@ -17,6 +17,7 @@
 #include "heliflex/bo105_system.hpp"
 #include "heliflex/build_id.hpp"
 #include "heliflex/config_check.hpp"
+#include "heliflex/dds/role_service.hpp"
 #include "heliflex/dds/service_base.hpp"
 #include "heliflex/dds/trim_convert.hpp"
 #include "heliflex/errors.hpp"
@@ -72,7 +73,7 @@ class Supervisor {
     ws_.attach_condition(peers_.condition());
     ws_.attach_condition(airframe_r_.condition());
     ws_.attach_condition(trim_eval_r_.condition());
-    required_ = {"rotor", "airframe", "controls"};
+    for (const RoleInfo& r : kRoles) required_.push_back(r.name);
     report_.run_id = run_id_ = run_id.empty() ? make_run_id() : run_id;
     peers_.set_run(run_id_);
     if (out_dir_.empty()) out_dir_ = "out/" + run_id_;
@@ -447,14 +448,13 @@ class Supervisor {
 
   // Each service's part of the checkpoint of step k, on heliflex/ResumeState.
   void send_parts(std::int64_t k, const CheckpointParts& parts) {
-    const std::pair<const char*, const std::string*> each[] = {
-        {"controls", &parts.controls}, {"rotor", &parts.rotor}, {"airframe", &parts.airframe}};
-    for (const auto& [who, bytes] : each) {
+    for (const RoleInfo& r : kRoles) {
+      const std::string& bytes = parts.*r.part;
       heliflex::ModelState m;
       m.run_id(run_id_);
-      m.service(who);
+      m.service(r.name);
       m.step(k);
-      m.state().assign(bytes->begin(), bytes->end());
+      m.state().assign(bytes.begin(), bytes.end());
       resume_w_->write(m);
     }
   }
@@ -560,20 +560,18 @@ class Supervisor {
         continue;
       }
       CheckpointParts& p = parts_[state_msg_.step()];
-      const std::string who = state_msg_.service().to_string();
-      std::string* slot = who == "controls"   ? &p.controls
-                          : who == "rotor"    ? &p.rotor
-                          : who == "airframe" ? &p.airframe
-                                              : nullptr;
-      if (!slot) {
+      const RoleInfo* role = find_role(state_msg_.service().to_string());
+      if (!role) {
         ++rejected_states_;
         continue;
       }
-      slot->assign(state_msg_.state().begin(), state_msg_.state().end());
+      (p.*role->part).assign(state_msg_.state().begin(), state_msg_.state().end());
     }
     for (auto it = parts_.begin(); it != parts_.end();) {
       const CheckpointParts& p = it->second;
-      if (p.controls.empty() || p.rotor.empty() || p.airframe.empty()) {
+      bool complete = true;
+      for (const RoleInfo& r : kRoles) complete = complete && !(p.*r.part).empty();
+      if (!complete) {
         ++it;
         continue;
       }
@@ -608,9 +606,9 @@ class Supervisor {
   // The first service in the step order whose reported step is behind k (the heartbeat carries
   // each service's last completed step; after step_s without progress it is current).
   std::string culprit(std::int64_t k) const {
-    for (const char* name : {"controls", "rotor", "airframe"}) {
-      const PeerInfo* p = peers_.find(name);
-      if (!p || p->step < k) return name;
+    for (const RoleInfo& r : kRoles) {
+      const PeerInfo* p = peers_.find(r.name);
+      if (!p || p->step < k) return r.name;
     }
     return "airframe";
   }
@@ -620,7 +618,8 @@ class Supervisor {
   std::pair<std::string, std::string> slowest() const {
     std::string who = "rotor", all;
     double most = -1;
-    for (const char* name : {"controls", "rotor", "airframe"}) {
+    for (const RoleInfo& r : kRoles) {
+      const char* name = r.name;
       const PeerInfo* p = peers_.find(name);
       const double us = p ? p->step_compute_us : 0.0;
       all += fmt::format("{}{} {:.0f} us", all.empty() ? "" : ", ", name, us);

@@ -3,8 +3,12 @@
 // there (docs/DESIGN.md §3), publishing the outputs. The model itself knows nothing of DDS.
 #pragma once
 
+#include <string>
+#include <string_view>
+
 #include "heliflex/dds/placement.hpp"
 #include "heliflex/dds/topology.hpp"
+#include "heliflex/run_checkpoint.hpp"
 
 namespace CLI {
 class App;
@@ -14,20 +18,31 @@ namespace heliflex::dds {
 
 enum class Role { kRotor, kAirframe, kControls };
 
-// The stepped roles, declared once: the service's name (its identity, its ServiceStatus.service),
-// its party in the topic table (which fixes every endpoint it has), and its placement (the
-// rotor and the airframe are the step's critical path, placement.hpp).
+// The stepped roles, declared once, in the step's order (docs/DESIGN.md §3): the service's name
+// (its identity, its ServiceStatus.service), its party in the topic table (which fixes every
+// endpoint it has), its placement (the rotor and the airframe are the step's critical path,
+// placement.hpp) and its part of a checkpoint. The role shell and the supervisor take the
+// services of a run from here.
 struct RoleInfo {
   Role role;
   const char* name;
   unsigned party;
   PlacementClass placement;
+  std::string CheckpointParts::*part;
 };
 inline constexpr RoleInfo kRoles[] = {
-    {Role::kRotor, "rotor", party::kRotor, PlacementClass::kCriticalPath},
-    {Role::kAirframe, "airframe", party::kAirframe, PlacementClass::kCriticalPath},
-    {Role::kControls, "controls", party::kControls, PlacementClass::kOther},
+    {Role::kControls, "controls", party::kControls, PlacementClass::kOther,
+     &CheckpointParts::controls},
+    {Role::kRotor, "rotor", party::kRotor, PlacementClass::kCriticalPath, &CheckpointParts::rotor},
+    {Role::kAirframe, "airframe", party::kAirframe, PlacementClass::kCriticalPath,
+     &CheckpointParts::airframe},
 };
+// The role of a service name, nullptr for none.
+constexpr const RoleInfo* find_role(std::string_view service) {
+  for (const auto& i : kRoles)
+    if (service == i.name) return &i;
+  return nullptr;
+}
 constexpr const RoleInfo& role_info(Role r) {
   for (const auto& i : kRoles)
     if (i.role == r) return i;
