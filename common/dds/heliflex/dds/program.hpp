@@ -1,5 +1,5 @@
-// One main() for the heliflex programs that join a domain (the role services, the monitor, the
-// view, the bridge, the stick): the command line, logging, signals and exit codes
+// One main() for the heliflex programs that join a domain (the role services, the supervisor, the
+// monitor, the view, the bridge, the stick): the command line, logging, signals and exit codes
 // (deploy/README.md "Exit codes") in one place.
 #pragma once
 
