@@ -2,7 +2,7 @@
 # Observer cost (issue 14): the two-mass verification run (as fast as possible, D s, default
 # 10) with no observer and with each kind of observer beside it; CTR from report.json,
 # conditions interleaved run by run, and each observer's own CPU while the run is up (from
-# /proc, every 50 ms). Times things: not a ctest test (ctest runs it briefly: bench.observer_bench_runs).
+# /proc, every 0.2 s). Times things: not a ctest test (ctest runs it briefly: bench.observer_bench_runs).
 #   none       only the services and the supervisor
 #   reliable   heliflex-monitor (RELIABLE readers, records everything)
 #   reliable-hdf5  heliflex-monitor --format hdf5 (the same, recording HDF5 instead of CSV)
@@ -11,6 +11,9 @@
 #   killed     heliflex-monitor, SIGKILLed once it has recorded 200 steps
 #   cyclone    heliflex-cyclone-reader (Cyclone DDS, reliable, KEEP_LAST 1, takes)
 #   fastdds-never  heliflex-qos-reader (Fast DDS over UDP, reliable, KEEP_ALL, never takes)
+#   be1, be2, be4  1, 2 or 4 outside readers of the per-step topics: heliflex-qos-reader each
+#              (Fast DDS over UDP, best effort, KEEP_LAST 1, takes); the CPU column is the first's; not in the default
+#              list: HELIFLEX_OBSERVER_CONDITIONS="none be1 be2 be4" (issue 35, readers at constant cost)
 #   cyclone-never  heliflex-cyclone-reader (reliable, KEEP_ALL, never takes)
 #   view       heliflex-view (best effort, 30 frames a second) with a client on its /events
 #   bridge     heliflex-bridge sending FlightGear packets (60 a second) and DIS PDUs to loopback
@@ -75,7 +78,7 @@ fi
 ticks() { awk '{print $14 + $15}' "/proc/$1/stat" 2>/dev/null; }  # user + system CPU of PID
 
 one_run() {  # one_run CONDITION OUT -> prints the CTR
-  local c="$1" out="$2" d="$domain" obs="" 
+  local c="$1" out="$2" d="$domain" obs="" extra=()
   mkdir -p "$out"
   pids=()
   for svc in rotor airframe controls; do
@@ -92,6 +95,11 @@ one_run() {  # one_run CONDITION OUT -> prints the CTR
     bridge) "$bin/heliflex-bridge" --domain "$d" --fg "127.0.0.1:$((19000 + d))@60" --dis "127.0.0.1:$((19300 + d))" >"$out/bridge.log" 2>&1 & obs=$! ;;
     busy) yes >/dev/null & obs=$! ;;
     fastdds-never) "$bin/heliflex-qos-reader" --domain "$d" --reliability reliable --history 0 --take false --listen-s $((duration + 10)) >"$out/qos.log" 2>&1 & obs=$! ;;
+    be1|be2|be4)
+      for i in $(seq 1 "${c#be}"); do
+        "$bin/heliflex-qos-reader" --domain "$d" --reliability best_effort --history 1 --take true --listen-s $((duration + 10)) >"$out/qos-$i.log" 2>&1 &
+        if [ "$i" = 1 ]; then obs=$!; else extra+=($!); fi
+      done ;;
   esac
   if [ -n "$obs" ]; then pids+=("$obs"); fi
   sleep 1
@@ -130,6 +138,7 @@ one_run() {  # one_run CONDITION OUT -> prints the CTR
   fi
   wait "$sup" || true
   [ -n "$sampler" ] && { wait "$sampler" 2>/dev/null || true; }
+  for p in "${extra[@]}"; do kill -TERM "$p" 2>/dev/null || true; wait "$p" 2>/dev/null || true; done
   for p in "${pids[@]}"; do
     if [ "$p" = "$obs" ] || [ "$c" = view ] || [ "$c" = bridge ]; then kill -CONT "$p" 2>/dev/null || true; kill -TERM "$p" 2>/dev/null || true; fi
     wait "$p" 2>/dev/null || true
