@@ -6,7 +6,7 @@ include(CMakePackageConfigHelpers)
 
 install(TARGETS heliflex-supervisor heliflex-rotor heliflex-airframe heliflex-controls
                 heliflex-monitor heliflex-sim heliflex-report heliflex-modes heliflex-section heliflex-stick
-                heliflex-probe heliflex-bridge
+                heliflex-probe heliflex-bridge heliflex-relay
         RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 # The DDS shells' libraries: needed by the programs, not exported (an outside project that
 # speaks DDS uses the IDL, idl/README.md).

@@ -33,6 +33,11 @@ endforeach()
 target_link_libraries(heliflex-supervisor PRIVATE heliflex_supervisor heliflex_shell)
 target_link_libraries(heliflex-controls PRIVATE heliflex_shell)
 target_link_libraries(heliflex-monitor PRIVATE heliflex_monitor)
+# heliflex-relay: a run's per-step topics again on another domain, for outside readers at the
+# cost of one (an observer: the DDS plumbing and the message types only).
+add_executable(heliflex-relay relay/main.cpp)
+target_link_libraries(heliflex-relay PRIVATE heliflex_dds)
+target_compile_options(heliflex-relay PRIVATE ${HELIFLEX_WARNINGS})
 add_executable(heliflex-sim sim/main.cpp)
 target_link_libraries(heliflex-sim PRIVATE heliflex_models CLI11::CLI11)
 target_compile_options(heliflex-sim PRIVATE ${HELIFLEX_WARNINGS})

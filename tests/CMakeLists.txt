@@ -58,7 +58,7 @@ function(heliflex_process_tests target)
   target_compile_options(${target} PRIVATE ${HELIFLEX_WARNINGS})
   add_dependencies(${target} heliflex-supervisor heliflex-rotor heliflex-airframe
     heliflex-controls heliflex-monitor heliflex-sim heliflex-modes heliflex-section heliflex-probe
-    heliflex-qos-reader heliflex-stick heliflex-view heliflex-bridge)
+    heliflex-qos-reader heliflex-stick heliflex-view heliflex-bridge heliflex-relay)
 endfunction()
 
 heliflex_process_tests(integration_tests integration/lockstep_test.cpp

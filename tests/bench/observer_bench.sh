@@ -14,6 +14,8 @@
 #   be1, be2, be4  1, 2 or 4 outside readers of the per-step topics: heliflex-qos-reader each
 #              (Fast DDS over UDP, best effort, KEEP_LAST 1, takes); the CPU column is the first's; not in the default
 #              list: HELIFLEX_OBSERVER_CONDITIONS="none be1 be2 be4" (issue 35, readers at constant cost)
+#   relay1, relay4 heliflex-relay to domain D+40 with 1 or 4 such readers there (not in the
+#              default list); the CPU column is the relay's
 #   cyclone-never  heliflex-cyclone-reader (reliable, KEEP_ALL, never takes)
 #   view       heliflex-view (best effort, 30 frames a second) with a client on its /events
 #   bridge     heliflex-bridge sending FlightGear packets (60 a second) and DIS PDUs to loopback
@@ -99,6 +101,11 @@ one_run() {  # one_run CONDITION OUT -> prints the CTR
       for i in $(seq 1 "${c#be}"); do
         "$bin/heliflex-qos-reader" --domain "$d" --reliability best_effort --history 1 --take true --listen-s $((duration + 10)) >"$out/qos-$i.log" 2>&1 &
         if [ "$i" = 1 ]; then obs=$!; else extra+=($!); fi
+      done ;;
+    relay1|relay4)
+      "$bin/heliflex-relay" --domain "$d" --to-domain $((d + 40)) >"$out/relay.log" 2>&1 & obs=$!
+      for i in $(seq 1 "${c#relay}"); do
+        "$bin/heliflex-qos-reader" --domain $((d + 40)) --reliability best_effort --history 1 --take true --listen-s $((duration + 10)) >"$out/qos-$i.log" 2>&1 & extra+=($!)
       done ;;
   esac
   if [ -n "$obs" ]; then pids+=("$obs"); fi

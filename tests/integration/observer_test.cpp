@@ -173,6 +173,40 @@ TEST_F(Observers, RequiredMonitorsAreWaitedFor) {
       << rep.dump();
 }
 
+// heliflex-relay writes the run's per-step topics again on another domain: a reader there gets
+// every topic, and the run (beside its monitor) stays byte-identical to heliflex-sim. A relay to
+// the run's own domain is refused.
+TEST_F(Observers, RelayRepublishesTheRunOnAnotherDomain) {
+  init(174);
+  const int relay_domain = 175;
+  const auto sc = write_scenario("s.yaml", two_mass_scenario(3.0, "real_time"));
+  run_sim(sc, "sim");
+  auto relay = start("relay", {"--to-domain", std::to_string(relay_domain)});
+  FullRun r = start_all(sc, dir_ / "run");
+  wait_for_rows(dir_ / "run" / "controls.csv", 200);
+  Process reader(bin("heliflex-probe"),
+                 {"--domain", std::to_string(relay_domain), "--listen-s", "1.5"},
+                 (dir_ / "reader.log").string());
+  ASSERT_TRUE(reader.wait_for(kProcessDeadline));
+  EXPECT_EQ(*reader.exit_code(), 0);
+  const std::string text = log("reader");
+  const auto j = nlohmann::json::parse(text.substr(text.rfind("\n{") + 1));
+  for (const char* t : {"ControlInputs", "AirframeState", "RotorLoads"}) {
+    EXPECT_EQ(j["matched"][t], 1) << t << ": " << text;
+    EXPECT_GT(j["read"][t].get<long long>(), 300) << t << " (1.5 s of a paced 1 kHz run)";
+  }
+  expect_all_exit(r, 0);
+  relay->signal(SIGTERM);
+  ASSERT_TRUE(relay->wait_for(kProcessDeadline));
+  EXPECT_EQ(*relay->exit_code(), 130);
+  EXPECT_NE(log("relay").find("relayed ControlInputs"), std::string::npos) << log("relay");
+  expect_same_as_sim(dir_ / "run");
+  auto same = start("relay", {"--to-domain", std::to_string(domain_)}, "relay-same");
+  ASSERT_TRUE(same->wait_for(kProcessDeadline));
+  EXPECT_EQ(*same->exit_code(), 2);
+  EXPECT_NE(log("relay-same").find("--to-domain"), std::string::npos) << log("relay-same");
+}
+
 // Bad names and bad counts are refused with the field and the allowed range.
 TEST_F(Observers, BadNameAndCountAreRefused) {
   init(169);

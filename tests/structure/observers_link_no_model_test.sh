@@ -1,14 +1,14 @@
 #!/bin/bash
-# The observers (heliflex-monitor, heliflex-view, heliflex-bridge) link the DDS plumbing and the
+# The observers (heliflex-monitor, heliflex-view, heliflex-bridge, heliflex-relay) link the DDS plumbing and the
 # message types, and nothing of the models (docs/DESIGN.md §2): no library of services/models,
 # services/shell or a role's model (services/*/model) is among the shared libraries each program
-# loads (ldd: the whole closure), and no source under services/{monitor,view,bridge} includes a
+# loads (ldd: the whole closure), and no source under services/{monitor,view,bridge,relay} includes a
 # header found there. Usage: observers_link_no_model_test.sh BIN_DIR SOURCE_DIR
 set -euo pipefail
 bin="${1:?usage: $0 BIN_DIR SOURCE_DIR}"
 src="${2:?usage: $0 BIN_DIR SOURCE_DIR}"
 models="libheliflex_models libheliflex_shell libheliflex_rotor_model libheliflex_airframe_model libheliflex_supervisor"
-observers="heliflex-monitor heliflex-view heliflex-bridge"
+observers="heliflex-monitor heliflex-view heliflex-bridge heliflex-relay"
 fail=0
 for p in $observers; do
   [ -x "$bin/$p" ] || { echo "observers_link_no_model_test: $bin/$p not built" >&2; exit 1; }
@@ -31,7 +31,7 @@ while IFS= read -r line; do
       fail=1
     fi
   done
-done < <(grep -rn '^#include "' "$src/services/monitor" "$src/services/view" "$src/services/bridge" \
+done < <(grep -rn '^#include "' "$src/services/monitor" "$src/services/view" "$src/services/bridge" "$src/services/relay" \
   --include='*.cpp' --include='*.hpp')
 [ "$fail" = 0 ] && echo "the observers ($observers) load and include nothing of the models"
 exit "$fail"
