@@ -174,14 +174,14 @@ TEST_F(Observers, RequiredMonitorsAreWaitedFor) {
 }
 
 // heliflex-relay writes the run's per-step topics again on another domain: a reader there gets
-// every topic, and the run (beside its monitor) stays byte-identical to heliflex-sim. A relay to
-// the run's own domain is refused.
+// every topic (decimated with --rate), and the run (beside its monitor) stays byte-identical to
+// heliflex-sim. A relay to the run's own domain is refused; --duration-s ends one.
 TEST_F(Observers, RelayRepublishesTheRunOnAnotherDomain) {
   init(174);
   const int relay_domain = 175;
   const auto sc = write_scenario("s.yaml", two_mass_scenario(3.0, "real_time"));
   run_sim(sc, "sim");
-  auto relay = start("relay", {"--to-domain", std::to_string(relay_domain)});
+  auto relay = start("relay", {"--to-domain", std::to_string(relay_domain), "--rate", "200"});
   FullRun r = start_all(sc, dir_ / "run");
   wait_for_rows(dir_ / "run" / "controls.csv", 200);
   Process reader(bin("heliflex-probe"),
@@ -193,7 +193,9 @@ TEST_F(Observers, RelayRepublishesTheRunOnAnotherDomain) {
   const auto j = nlohmann::json::parse(text.substr(text.rfind("\n{") + 1));
   for (const char* t : {"ControlInputs", "AirframeState", "RotorLoads"}) {
     EXPECT_EQ(j["matched"][t], 1) << t << ": " << text;
-    EXPECT_GT(j["read"][t].get<long long>(), 300) << t << " (1.5 s of a paced 1 kHz run)";
+    // 1.5 s of a paced 1 kHz run at most 200 samples a second: about 300.
+    EXPECT_GT(j["read"][t].get<long long>(), 100) << t;
+    EXPECT_LT(j["read"][t].get<long long>(), 700) << t << ": not decimated";
   }
   expect_all_exit(r, 0);
   relay->signal(SIGTERM);
@@ -205,6 +207,10 @@ TEST_F(Observers, RelayRepublishesTheRunOnAnotherDomain) {
   ASSERT_TRUE(same->wait_for(kProcessDeadline));
   EXPECT_EQ(*same->exit_code(), 2);
   EXPECT_NE(log("relay-same").find("--to-domain"), std::string::npos) << log("relay-same");
+  auto timed = start("relay", {"--to-domain", std::to_string(relay_domain), "--duration-s", "0.5"},
+                     "relay-timed");
+  ASSERT_TRUE(timed->wait_for(kProcessDeadline));
+  EXPECT_EQ(*timed->exit_code(), 0) << log("relay-timed");
 }
 
 // Bad names and bad counts are refused with the field and the allowed range.
