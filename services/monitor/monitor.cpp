@@ -41,13 +41,7 @@ struct Recording {
   std::vector<typename Topic::sample_type> rows;
   long long last = -1;
 };
-template <class Tuple>
-struct RecordingsOf;
-template <class... T>
-struct RecordingsOf<std::tuple<T...>> {
-  using type = std::tuple<Recording<T>...>;
-};
-using Recordings = RecordingsOf<std::remove_cv_t<decltype(kDataTopics)>>::type;
+using Recordings = PerDataTopic<Recording>;
 
 class Monitor {
  public:
@@ -203,9 +197,7 @@ class Monitor {
   }
   template <class R, class F>
   static void for_each_recording_of(R& recordings, F& f) {
-    std::apply(
-        [&](auto&... r) { std::apply([&](const auto&... t) { (f(r, t), ...); }, kDataTopics); },
-        recordings);
+    for_each_per_topic(recordings, f);
   }
 
   // The topics not yet recorded to the run's last step `last` (a topic written past it, the

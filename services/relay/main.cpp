@@ -37,19 +37,11 @@ struct Leg {
   typename Topic::idl_type msg;
   unsigned long long relayed = 0;
 };
-template <class Tuple>
-struct LegsOf;
-template <class... T>
-struct LegsOf<std::tuple<T...>> {
-  using type = std::tuple<Leg<T>...>;
-};
-using Legs = LegsOf<std::remove_cv_t<decltype(kDataTopics)>>::type;
+using Legs = PerDataTopic<Leg>;
 
 template <class F>
 void for_each_leg(Legs& legs, F&& f) {
-  std::apply(
-      [&](auto&... leg) { std::apply([&](const auto&... t) { (f(leg, t), ...); }, kDataTopics); },
-      legs);
+  for_each_per_topic(legs, f);
 }
 
 }  // namespace

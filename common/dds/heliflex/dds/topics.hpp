@@ -6,6 +6,7 @@
 
 #include <cstddef>
 #include <tuple>
+#include <type_traits>
 
 #include "heliflex/dds/topology.hpp"
 #include "heliflex/topic_list.hpp"
@@ -37,6 +38,28 @@ inline constexpr auto kDataTopics = std::tuple{HELIFLEX_RECORDED_TOPICS(HELIFLEX
 template <class F>
 void for_each_data_topic(F&& f) {
   std::apply([&](const auto&... t) { (f(t), ...); }, kDataTopics);
+}
+
+// What a program keeps per recorded topic: std::tuple<Per<Entry>...> over the entries' types
+// (the monitor's recordings, the relay's readers and writers).
+namespace detail {
+template <template <class> class Per, class Tuple>
+struct PerTopicOf;
+template <template <class> class Per, class... T>
+struct PerTopicOf<Per, std::tuple<T...>> {
+  using type = std::tuple<Per<T>...>;
+};
+}  // namespace detail
+template <template <class> class Per>
+using PerDataTopic =
+    typename detail::PerTopicOf<Per, std::remove_cv_t<decltype(kDataTopics)>>::type;
+
+// Calls f(kept, entry) for every element of a PerDataTopic tuple with its topic's entry.
+template <class Kept, class F>
+void for_each_per_topic(Kept& kept, F&& f) {
+  std::apply(
+      [&](auto&... k) { std::apply([&](const auto&... t) { (f(k, t), ...); }, kDataTopics); },
+      kept);
 }
 
 // The topic table's row of each entry is the list's own (topology.hpp expands the same list).
