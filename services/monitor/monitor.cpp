@@ -189,15 +189,11 @@ class Monitor {
   // Calls f(recording, topic entry) for every recorded topic, in the list's order.
   template <class F>
   void for_each_recording(F&& f) {
-    for_each_recording_of(recordings_, f);
+    for_each_per_topic(recordings_, f);
   }
   template <class F>
   void for_each_recording(F&& f) const {
-    for_each_recording_of(recordings_, f);
-  }
-  template <class R, class F>
-  static void for_each_recording_of(R& recordings, F& f) {
-    for_each_per_topic(recordings, f);
+    for_each_per_topic(recordings_, f);
   }
 
   // The topics not yet recorded to the run's last step `last` (a topic written past it, the

@@ -39,11 +39,6 @@ struct Leg {
 };
 using Legs = PerDataTopic<Leg>;
 
-template <class F>
-void for_each_leg(Legs& legs, F&& f) {
-  for_each_per_topic(legs, f);
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -85,7 +80,7 @@ int main(int argc, char** argv) {
       Node out(out_dds, "heliflex-relay");
       Legs legs;
       fdds::WaitSet ws;
-      for_each_leg(legs, [&](auto& leg, const auto& t) {
+      for_each_per_topic(legs, [&](auto& leg, const auto& t) {
         leg.reader = {in, t.topic, QosClass::kData, /*best_effort=*/true,
                       rate_hz > 0 ? 1.0 / rate_hz : 0.0};
         leg.writer = {out, t.topic, QosClass::kData};
@@ -98,7 +93,7 @@ int main(int argc, char** argv) {
       while (!g_stop_requested && (duration_s <= 0 || seconds_since(start) < duration_s)) {
         fdds::ConditionSeq active;
         ws.wait(active, eprosima::fastrtps::Duration_t(0, 100'000'000));
-        for_each_leg(legs, [](auto& leg, const auto&) {
+        for_each_per_topic(legs, [](auto& leg, const auto&) {
           while (leg.reader.take(leg.msg)) {
             leg.writer.write(leg.msg);
             ++leg.relayed;
@@ -107,7 +102,7 @@ int main(int argc, char** argv) {
         if (SteadyClock::now() - last_line >= std::chrono::seconds(5)) {
           last_line = SteadyClock::now();
           std::string counts;
-          for_each_leg(legs, [&](auto& leg, const auto& t) {
+          for_each_per_topic(legs, [&](auto& leg, const auto& t) {
             counts += fmt::format("{}{} {} (readers {})", counts.empty() ? "" : ", ",
                                   t.recorded.idl, leg.relayed, leg.writer.matched());
           });
@@ -115,7 +110,7 @@ int main(int argc, char** argv) {
         }
       }
       std::string counts;
-      for_each_leg(legs, [&](auto& leg, const auto& t) {
+      for_each_per_topic(legs, [&](auto& leg, const auto& t) {
         counts += fmt::format("{}{} {}", counts.empty() ? "" : ", ", t.recorded.idl, leg.relayed);
       });
       spdlog::info("relayed {}", counts);

@@ -295,7 +295,6 @@ std::optional<int> RoleLoop::take_grants() {
       continue;
     }
     if (g.command() == heliflex::CMD_ABORT) {
-      send_batches();
       spdlog::warn("run aborted by the supervisor at step {}", next_k_);
       status_.set_state(heliflex::SERVICE_ERROR, "aborted by supervisor");
       return finish(exit_code::kAborted, "");

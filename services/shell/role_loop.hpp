@@ -40,15 +40,6 @@ class RoleLoop {
     ws_.attach_condition(port->reader.condition());
     ws_.attach_condition(port->repair.condition());
   }
-  // The step input or output slot of a recorded message's topic (empty if this role has none).
-  template <class S>
-  auto& in() {
-    return std::get<recorded_index<S>>(inputs_);
-  }
-  template <class S>
-  auto& out() {
-    return std::get<recorded_index<S>>(outputs_);
-  }
   // Calls f(port) for every step input this role has (f(port) for every output); const or not.
   template <class F>
   void for_each_input(F&& f) {

@@ -92,7 +92,8 @@ class AirframeRole final : public RoleModel {
   }
   void step(const StepInputs& in, StepOutputs& out, const std::string& run_id, std::int64_t k,
             double t, double dt) override {
-    current_ = model_->step(*input<ControlSample>(in, k), *input<RotorLoadsSample>(in, k), k, t, dt);
+    current_ =
+        model_->step(*input<ControlSample>(in, k), *input<RotorLoadsSample>(in, k), k, t, dt);
     if (!all_finite(current_)) throw DivergedError(k, t, "the airframe's state is");
     output<AirframeSample>(out).write(current_, run_id);
     // Published first, so that every observer has the contact step.

@@ -355,9 +355,9 @@ void RoleLoop::flush_writers() {
   };
   auto observers_have_all = [&] {
     for (const auto& [name, p] : peers_.observers())
-      // Present as the supervisor counts observers (heartbeat within 1 s): a monitor a few
-      // heartbeats late on a loaded machine still needs the last batches.
-      if (p.run_id == run_id_ && p.step < last && p.alive(1.0)) return false;
+      // Present as the supervisor counts observers: a monitor a few heartbeats late on a
+      // loaded machine still needs the last batches.
+      if (p.run_id == run_id_ && p.step < last && p.alive(kObserverPresentS)) return false;
     return true;
   };
   while (!all_acked()) {

@@ -81,8 +81,10 @@ struct InputPort {
 // "Recording batches"): each step's sample is copied in after it went out on its own topic, and
 // the batch goes out when it holds RECORD_BATCH_STEPS steps, or earlier on send() (a checkpoint,
 // a rollback, the end of the run). Its elements keep their storage from batch to batch (no
-// allocation in a step but at an early send); with no reader matched nothing is written (the
-// topic is VOLATILE: a reader that matches later gets only later batches anyway).
+// allocation in a step but at an early send). Whether a reader is matched is looked at once per
+// batch, at its first step: with none, the batch's steps are counted (so that batches keep their
+// boundaries) but not copied, and nothing is written (the topic is VOLATILE: a reader that
+// matches later gets the batches begun after it).
 template <class Batch, class BatchPST>
 struct BatchOutput {
   static constexpr std::size_t kSteps = heliflex::RECORD_BATCH_STEPS;
@@ -91,12 +93,13 @@ struct BatchOutput {
   }
   template <class Msg>
   void add(const Msg& m) {
-    batch.steps()[count] = m;
+    if (count == 0) keeping = writer.matched() > 0;
+    if (keeping) batch.steps()[count] = m;
     if (++count == kSteps) send();
   }
   void send() {
     if (count == 0) return;
-    if (writer.matched() > 0) {
+    if (keeping) {
       if (count < kSteps) batch.steps().resize(count);
       const int rc = writer.write_code(batch);
       if (rc != 0 && ++failed_writes <= 3)
@@ -109,6 +112,7 @@ struct BatchOutput {
   Writer<Batch, BatchPST> writer;
   Batch batch;
   std::size_t count = 0;  // steps in the batch so far
+  bool keeping = false;   // a reader was matched at the batch's first step: its steps are kept
   long long failed_writes = 0;
 };
 

@@ -196,7 +196,7 @@ class Supervisor {
       std::string missing;
       for (const auto& name : required_)
         if (!peers_.find(name)) missing += (missing.empty() ? "" : ", ") + name;
-      const int observers = peers_.observers_in(kObserverSilenceS);
+      const int observers = peers_.observers_in(kObserverPresentS);
       if (observers < monitors_required_)
         missing += fmt::format("{}{} of {} monitors (run.require_monitors)",
                                missing.empty() ? "" : ", ", observers, monitors_required_);
@@ -276,7 +276,7 @@ class Supervisor {
       // The observers the run waits for: monitors that have the config and every reader
       // matched (state READY). Any others come and go as they like.
       if (const int ready =
-              peers_.observers_in(kObserverSilenceS, run_id_, heliflex::SERVICE_READY);
+              peers_.observers_in(kObserverPresentS, run_id_, heliflex::SERVICE_READY);
           ready < monitors_required_)
         not_ready += fmt::format("{}{} of {} monitors ready (run.require_monitors)",
                                  not_ready.empty() ? "" : ", ", ready, monitors_required_);
@@ -804,12 +804,12 @@ class Supervisor {
             p->alive(live_s))
           waiting_for += (waiting_for.empty() ? "" : ", ") + name;
       }
-      // An observer is waited for while it counts as present (kObserverSilenceS; after a
+      // An observer is waited for while it counts as present (kObserverPresentS; after a
       // fault 0.5 s, as the services): a monitor that still records the last batches on a
       // loaded machine may be a few heartbeats late (seen: reported READY at step 3902 of 3999
       // with six monitors and a build beside, when this was 0.5 s for a good run too).
       for (const auto& [name, p] : peers_.observers())
-        if (p.run_id == run_id_ && !done_with_run(p) && p.alive(err ? 0.5 : kObserverSilenceS))
+        if (p.run_id == run_id_ && !done_with_run(p) && p.alive(err ? 0.5 : kObserverPresentS))
           waiting_for += (waiting_for.empty() ? "" : ", ") + name;
       if (waiting_for.empty() || SteadyClock::now() > until) break;
       if (seconds_since(last_grant_sent_) > 0.1) grant(completed_, cmd);
@@ -856,9 +856,6 @@ class Supervisor {
         lat.p99_us);
     return err ? err->code : exit_code::kOk;
   }
-
-  // An observer whose heartbeat (every 100 ms) is older than this is not counted as present.
-  static constexpr double kObserverSilenceS = 1.0;
 
   Scenario s_;
   std::int64_t checkpoint_every_ = 0;  // steps between checkpoints, 0: none

@@ -94,6 +94,10 @@ struct CommonCli {
 // ServiceStatus.service of every observer (heliflex-monitor): observers are told apart by their
 // instance name, any number may watch, and none is ever a duplicate.
 inline constexpr const char* kObserverService = "monitor";
+// An observer whose heartbeat (every 100 ms) is older than this is not counted as present: by the
+// supervisor (who is there, whom the end of a good run waits for) and by the services' flush of
+// their last samples at the end of a run.
+inline constexpr double kObserverPresentS = 1.0;
 
 // Publishes this service's ServiceStatus on every change and as a heartbeat every 100 ms. The
 // set_* calls of the step loop only update fields under a short lock: they never wait for a DDS
