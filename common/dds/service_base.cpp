@@ -91,9 +91,13 @@ void install_signal_handlers() {
 }
 
 void arm_exit_watchdog(int code, double seconds) {
+  // The log is flushed here, not in the timer: the timer may fire while the normal exit is
+  // already destroying spdlog's registry, and a flush then crashed the process (exit 139
+  // instead of `code`, 1 of about 20 exits with no run config, 2026-12-22). Lines logged
+  // after this point are flushed as they are written (flush_on info, setup_logging).
+  spdlog::default_logger()->flush();
   std::thread([code, seconds] {
     std::this_thread::sleep_for(std::chrono::duration<double>(seconds));
-    spdlog::default_logger()->flush();
     std::_Exit(code);
   }).detach();
 }

@@ -274,11 +274,21 @@ std::string RoleLoop::unmatched_endpoints() const {
 bool RoleLoop::match_endpoints() {
   const auto deadline =
       SteadyClock::now() + std::chrono::duration<double>(scenario_.deadlines.configure_s);
+  const auto start = SteadyClock::now();
+  std::string noted;
   while (!(unmatched_ = unmatched_endpoints()).empty()) {
     if (SteadyClock::now() > deadline || g_stop_requested) return false;
+    // Discovery takes well under a second here; past that, the status says what is missing,
+    // so that the supervisor's "not ready" names the endpoint and not only the service.
+    if (SteadyClock::now() - start > std::chrono::seconds(1) && unmatched_ != noted) {
+      noted = unmatched_;
+      status_.set_note("waiting for " + unmatched_);
+      spdlog::info("waiting for {}", unmatched_);
+    }
     wait_once();
     peers_.poll();
   }
+  if (!noted.empty()) status_.set_note("");
   return true;
 }
 

@@ -267,19 +267,26 @@ class Supervisor {
         if (e->reason.find("service reported an error") == 0) e->code = exit_code::kConfig;
         return e;
       }
-      std::string not_ready;
+      // not_ready names the services; detail adds what each says it waits for.
+      std::string not_ready, detail;
       for (const auto& name : required_) {
         const PeerInfo* p = peers_.find(name);
-        if (!p || p->run_id != run_id_ || p->state != heliflex::SERVICE_READY)
+        if (!p || p->run_id != run_id_ || p->state != heliflex::SERVICE_READY) {
           not_ready += (not_ready.empty() ? "" : ", ") + name;
+          detail += (detail.empty() ? "" : ", ") + name +
+                    (p && !p->message.empty() ? " (" + p->message + ")" : "");
+        }
       }
       // The observers the run waits for: monitors that have the config and every reader
       // matched (state READY). Any others come and go as they like.
       if (const int ready =
               peers_.observers_in(kObserverPresentS, run_id_, heliflex::SERVICE_READY);
-          ready < monitors_required_)
-        not_ready += fmt::format("{}{} of {} monitors ready (run.require_monitors)",
-                                 not_ready.empty() ? "" : ", ", ready, monitors_required_);
+          ready < monitors_required_) {
+        const std::string m = fmt::format("{} of {} monitors ready (run.require_monitors)", ready,
+                                          monitors_required_);
+        not_ready += (not_ready.empty() ? "" : ", ") + m;
+        detail += (detail.empty() ? "" : ", ") + m;
+      }
       // The supervisor's own endpoints, by the topic table (required_matches).
       const std::string unmatched = unmatched_endpoints();
       if (not_ready.empty() && unmatched.empty()) break;
@@ -287,7 +294,7 @@ class Supervisor {
         return RunError{
             not_ready.empty() ? "supervisor" : not_ready, -1,
             "not ready within " + std::to_string(s_.deadlines.configure_s) + " s: " +
-                (not_ready.empty() ? "supervisor endpoints not matched: " + unmatched : not_ready),
+                (not_ready.empty() ? "supervisor endpoints not matched: " + unmatched : detail),
             exit_code::kPeerFault};
       }
     }

@@ -22,6 +22,13 @@ cleanup() {
   rm -rf "$work"
 }
 trap cleanup EXIT
+# The last lines of every log of run folder $1 (for a failure's message).
+show_logs() {
+  for f in "$1"/logs/*.log; do
+    echo "--- $f"
+    tail -20 "$f"
+  done
+}
 cat >"$work/s.yaml" <<'YAML'
 system: verification_two_mass
 run: {dt_s: 0.001, duration_s: 0.5, pacing: real_time}
@@ -31,7 +38,7 @@ YAML
 out="$(HELIFLEX_NO_BUILD=1 HELIFLEX_TRANSPORT=shm timeout 120 "$src/deploy/run.sh" "$work/s.yaml" \
   --domain "$domain" --record rotor_loads=every:5 --format hdf5 \
   --checkpoint-every-s 0.1 2>"$work/run.log" | tail -1)"
-grep -q '"status": "ok"' "$out/report.json" || { echo "run failed:"; cat "$out/report.json"; tail -20 "$work/run.log"; exit 1; }
+grep -q '"status": "ok"' "$out/report.json" || { echo "run failed:"; cat "$out/report.json"; tail -20 "$work/run.log"; show_logs "$out"; exit 1; }
 for svc in rotor airframe controls supervisor; do
   grep -q "DDS domain $domain: shared memory and loopback UDP" "$out/logs/$svc.log" ||
     { echo "HELIFLEX_TRANSPORT=shm: $svc is not on shared memory"; cat "$out/logs/$svc.log"; exit 1; }
@@ -70,7 +77,7 @@ resumed="$(HELIFLEX_NO_BUILD=1 timeout 120 "$src/deploy/run.sh" --resume "$out:3
   --no-pin --no-realtime 2>"$work/resume.log" | tail -1)"
 first="$out"
 out="$out $resumed"
-grep -q '"status": "ok"' "$resumed/report.json" || { echo "resumed run failed:"; cat "$resumed/report.json"; tail -20 "$work/resume.log"; exit 1; }
+grep -q '"status": "ok"' "$resumed/report.json" || { echo "resumed run failed:"; cat "$resumed/report.json"; tail -20 "$work/resume.log"; show_logs "$resumed"; exit 1; }
 grep -q '"step": 300' "$resumed/report.json" || { echo "report.json: no resumed_from step 300"; exit 1; }
 if grep -l "placement: on\|SCHED_FIFO" "$resumed"/logs/*.log; then echo "--no-pin --no-realtime: placed all the same"; exit 1; fi
 for f in controls.csv airframe_state.csv rotor_state.csv; do
@@ -114,7 +121,7 @@ wait $runsh || true
 restarted="$(tail -1 "$work/restart.out")"
 out="$out $restarted"
 [ "$killed" = 1 ] || { echo "--restart-on-fault: the rotor was not killed mid-run"; tail -20 "$work/restart.log"; exit 1; }
-grep -q '"status": "ok"' "$restarted/report.json" || { echo "restarted run failed:"; cat "$restarted/report.json"; tail -20 "$work/restart.log"; exit 1; }
+grep -q '"status": "ok"' "$restarted/report.json" || { echo "restarted run failed:"; cat "$restarted/report.json"; tail -20 "$work/restart.log"; show_logs "$restarted"; exit 1; }
 grep -q "heliflex-rotor died (exit 137): starting it again" "$work/restart.log" || { echo "run.sh did not restart the rotor"; exit 1; }
 if [ "$(id -u)" = 0 ]; then
   for svc in rotor airframe controls; do
@@ -162,8 +169,10 @@ done
 wait $runsh || true
 stopped="$(tail -1 "$work/term.out")"
 out="$out $stopped"
-grep -q '"status": "error"' "$stopped/report.json" || { echo "SIGTERM of the rotor: the run did not end"; cat "$stopped/report.json"; exit 1; }
-grep -q '"service": "rotor"' "$stopped/report.json" || { echo "SIGTERM of the rotor: not named"; cat "$stopped/report.json"; exit 1; }
+grep -q '"status": "error"' "$stopped/report.json" ||
+  { echo "SIGTERM of the rotor: the run did not end"; cat "$stopped/report.json"; show_logs "$stopped"; exit 1; }
+grep -q '"service": "rotor"' "$stopped/report.json" ||
+  { echo "SIGTERM of the rotor: not named"; cat "$stopped/report.json"; show_logs "$stopped"; exit 1; }
 if grep -q "starting it again" "$work/term.log"; then echo "a rotor stopped by SIGTERM was started again"; exit 1; fi
 deploy_help="$("$src/deploy/run.sh" --help)"
 for opt in --restart-on-fault --checkpoint-every-s --resume --record --format --pilot --secure --realtime --no-realtime --pin --no-pin; do
@@ -185,7 +194,7 @@ printf 't_s,collective,longitudinal,lateral,pedals\n0,0.5,0,0,0\n3,0.6,0.2,-0.2,
 live="$(HELIFLEX_NO_BUILD=1 timeout 120 "$src/deploy/run.sh" "$work/live.yaml" --domain "$domain" \
   --pilot "$work/pilot.csv" 2>"$work/live.log" | tail -1)"
 out="$out $live"
-grep -q '"status": "ok"' "$live/report.json" || { echo "live run failed:"; cat "$live/report.json"; tail -20 "$work/live.log"; exit 1; }
+grep -q '"status": "ok"' "$live/report.json" || { echo "live run failed:"; cat "$live/report.json"; tail -20 "$work/live.log"; show_logs "$live"; exit 1; }
 grep -q "flying the pilot input of 'script:pilot.csv'" "$live/logs/controls.log" ||
   { echo "the controls did not fly the script"; cat "$live/logs/controls.log" "$live/logs/stick.log"; exit 1; }
 pgrep -f "heliflex-stick.*--domain $domain" >/dev/null && { echo "heliflex-stick still running"; exit 1; }
