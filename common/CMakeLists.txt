@@ -24,6 +24,7 @@ target_compile_options(heliflex_core PRIVATE ${HELIFLEX_WARNINGS})
 # heliflex_dds: participant, QoS, typed endpoints, status and peers (no model: the service
 # shells that run models are heliflex_shell in services/).
 add_library(heliflex_dds dds/node.cpp dds/convert.cpp dds/service_base.cpp dds/placement.cpp
+  dds/thread_kinds.cpp
   dds/min_separation_filter.cpp)
 target_include_directories(heliflex_dds PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/dds)
 # OpenSSL (libssl-dev, already a dependency of Fast DDS security): certificates are checked
@@ -31,3 +32,10 @@ target_include_directories(heliflex_dds PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/dds)
 find_package(OpenSSL REQUIRED)
 target_link_libraries(heliflex_dds PUBLIC heliflex_core heliflex_idl CLI11::CLI11 PRIVATE OpenSSL::Crypto)
 target_compile_options(heliflex_dds PRIVATE ${HELIFLEX_WARNINGS})
+# Every program and library that uses heliflex_dds has it as a direct dependency, ahead of the C
+# library in the symbol search: its pthread_create (dds/thread_kinds.cpp) must be the one Fast
+# DDS's threads are started with. The toolchain links --as-needed by default, which would drop
+# it from a program that calls nothing of it directly (heliflex-rotor reaches it through
+# heliflex_shell, where libc comes first).
+target_link_options(heliflex_dds INTERFACE "LINKER:--no-as-needed")
+target_link_libraries(heliflex_dds PRIVATE dl)

@@ -4,6 +4,7 @@
 #include <sched.h>
 #include <spdlog/spdlog.h>
 #include <sys/mman.h>
+#include <sys/resource.h>
 #include <sys/syscall.h>
 #include <unistd.h>
 
@@ -12,6 +13,7 @@
 #include <cstdlib>
 #include <cstring>
 
+#include "heliflex/dds/thread_kinds.hpp"
 #include "heliflex/errors.hpp"
 
 namespace heliflex::dds {
@@ -158,11 +160,30 @@ void apply_realtime_for_run(const PlacementOptions& o, bool paced, int default_p
 }
 
 bool set_realtime_all_threads(int priority, const std::string& why) {
+  // Every thread on SCHED_FIFO but Fast DDS's flow-controller threads, which busy-wait and go
+  // on SCHED_OTHER at nice kMiddlewareNice (thread_kinds.hpp says why and how they are known).
+  // Threads started later inherit SCHED_FIFO; a flow-controller thread takes itself off it.
+  const bool known = thread_kinds_known();
+  const std::vector<int> busy = busy_waiting_threads();
+  const int self = static_cast<int>(syscall(SYS_gettid));
+  const auto is_busy = [&](int tid) {
+    // Not told apart: only this thread on SCHED_FIFO (slower, but nothing can spin at FIFO).
+    if (!known) return tid != self;
+    return std::find(busy.begin(), busy.end(), tid) != busy.end();
+  };
   sched_param sp{};
   sp.sched_priority = priority;
-  int err = 0;
-  for (int tid : thread_ids())
-    if (sched_setscheduler(tid, SCHED_FIFO, &sp) != 0 && err == 0) err = errno;
+  const sched_param normal{};
+  int err = 0, niced = 0;
+  for (int tid : thread_ids()) {
+    if (is_busy(tid)) {
+      if (sched_setscheduler(tid, SCHED_OTHER, &normal) == 0)
+        setpriority(PRIO_PROCESS, static_cast<id_t>(tid), kMiddlewareNice);
+      ++niced;
+    } else if (sched_setscheduler(tid, SCHED_FIFO, &sp) != 0 && err == 0) {
+      err = errno;
+    }
+  }
   if (err != 0) {
     spdlog::warn(
         "real time: SCHED_FIFO {} for {} refused ({}): going on at normal priority, steps may "
@@ -170,11 +191,19 @@ bool set_realtime_all_threads(int priority, const std::string& why) {
         priority, why, std::strerror(err));
     return false;
   }
+  if (!known)
+    spdlog::warn(
+        "real time: Fast DDS's flow-controller threads not told apart (thread_kinds.hpp): only "
+        "the step loop's thread on SCHED_FIFO, the others at nice {}",
+        kMiddlewareNice);
   if (mlockall(MCL_CURRENT | MCL_FUTURE) != 0)
     spdlog::warn("real time: mlockall refused ({}); going on with SCHED_FIFO {} unlocked",
                  std::strerror(errno), priority);
   else
-    spdlog::info("real time: SCHED_FIFO {} and memory locked ({})", priority, why);
+    spdlog::info(
+        "real time: SCHED_FIFO {} and memory locked ({}); {} busy-waiting Fast DDS threads at "
+        "nice {}",
+        priority, why, niced, kMiddlewareNice);
   return true;
 }
 

@@ -14,6 +14,10 @@
 #   be1, be2, be4  1, 2 or 4 outside readers of the per-step topics: heliflex-qos-reader each
 #              (Fast DDS over UDP, best effort, KEEP_LAST 1, takes); the CPU column is the first's; not in the default
 #              list: HELIFLEX_OBSERVER_CONDITIONS="none be1 be2 be4" (issue 35, readers at constant cost)
+#   mbe1, mbe2, mbe4  the same readers, each also announcing one UDP multicast locator
+#              (--multicast 239.255.0.1:PORT): a writer sends each sample once to the group for
+#              all of them (Fast DDS selects a multicast locator two readers share); not in the
+#              default list
 #   relay1, relay4 heliflex-relay to domain D+40 with 1 or 4 such readers there (not in the
 #              default list); the CPU column is the relay's
 #   cyclone-never  heliflex-cyclone-reader (reliable, KEEP_ALL, never takes)
@@ -100,6 +104,12 @@ one_run() {  # one_run CONDITION OUT -> prints the CTR
     be1|be2|be4)
       for i in $(seq 1 "${c#be}"); do
         "$bin/heliflex-qos-reader" --domain "$d" --reliability best_effort --history 1 --take true --listen-s $((duration + 10)) >"$out/qos-$i.log" 2>&1 &
+        if [ "$i" = 1 ]; then obs=$!; else extra+=($!); fi
+      done ;;
+    mbe1|mbe2|mbe4)
+      for i in $(seq 1 "${c#mbe}"); do
+        "$bin/heliflex-qos-reader" --domain "$d" --reliability best_effort --history 1 --take true --listen-s $((duration + 10)) \
+          --multicast "239.255.0.1:$((17900 + d))" >"$out/qos-$i.log" 2>&1 &
         if [ "$i" = 1 ]; then obs=$!; else extra+=($!); fi
       done ;;
     relay1|relay4)

@@ -69,7 +69,7 @@ TEST_F(FlightGear, FollowsTheBridgeAndMatchesTheRecording) {
   if (!std::filesystem::exists(kFgfs))
     GTEST_SKIP() << "fgfs is not installed: HELIFLEX_WITH_FLIGHTGEAR=1 deploy/setup.sh installs "
                     "it (Debian's flightgear, xvfb, dbus)";
-  init(173);
+  init(137);
   std::filesystem::create_directories(dir_ / "fg-home");
   fg_ = std::make_unique<Process>(
       "/usr/bin/timeout",

@@ -177,8 +177,8 @@ TEST_F(Observers, RequiredMonitorsAreWaitedFor) {
 // every topic (decimated with --rate), and the run (beside its monitor) stays byte-identical to
 // heliflex-sim. A relay to the run's own domain is refused; --duration-s ends one.
 TEST_F(Observers, RelayRepublishesTheRunOnAnotherDomain) {
-  init(174);
-  const int relay_domain = 175;
+  init(135);
+  const int relay_domain = 136;
   const auto sc = write_scenario("s.yaml", two_mass_scenario(3.0, "real_time"));
   run_sim(sc, "sim");
   auto relay = start("relay", {"--to-domain", std::to_string(relay_domain), "--rate", "200"});

@@ -18,6 +18,8 @@ domain="$2"
 work="$(mktemp -d /tmp/heliflex-run-sh-test.XXXXXX)"
 out=""
 cleanup() {
+  # A failed part must not leave processes on this test's domain behind for the next run.
+  pkill -KILL -f "heliflex-[a-z]* --domain $domain( |$)" 2>/dev/null || true
   [ -n "$out" ] && rm -rf $out
   rm -rf "$work"
 }
@@ -113,6 +115,20 @@ for _ in $(seq 1 1200); do
   sleep 0.1
   f="$(sed -n 's/.*output \(.*\)$/\1/p' "$work/restart.log" | head -1)"
   if [ -n "$f" ] && [ -f "$f/controls.csv" ] && [ "$(wc -l <"$f/controls.csv")" -gt 600 ]; then
+    # Mid-flight, as root: each service's threads on SCHED_FIFO, but Fast DDS's busy-waiting
+    # flow-controller threads on SCHED_OTHER at nice -20 (thread_kinds.hpp says why).
+    if [ "$(id -u)" = 0 ]; then
+      for svc in rotor airframe controls; do
+        pid="$(pgrep -f "heliflex-$svc --domain $domain" | head -1)"
+        # /proc stat fields after the name: policy (1 = SCHED_FIFO) and nice, per thread.
+        sched="$(for t in /proc/"$pid"/task/*; do sed 's/.*) //' "$t/stat" | awk '{print $39 ":" $17}'; done)"
+        fifo="$(grep -c '^1:' <<<"$sched" || true)"
+        other="$(grep -c '^0:' <<<"$sched" || true)"
+        niced="$(grep -c '^0:-20$' <<<"$sched" || true)"
+        [ "$fifo" -ge 3 ] && [ "$other" -ge 1 ] && [ "$other" = "$niced" ] ||
+          { echo "$svc: threads (policy:nice) $(tr '\n' ' ' <<<"$sched"); want SCHED_FIFO but the flow controllers at nice -20"; exit 1; }
+      done
+    fi
     pkill -9 -f "heliflex-rotor --domain $domain" && killed=1
     break
   fi

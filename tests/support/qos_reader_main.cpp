@@ -1,9 +1,13 @@
 // heliflex-qos-reader: a foreign Fast DDS subscriber with the QoS an outside reader may choose,
 // for the observer tests (idl/README.md "Attaching your own subscriber"). It reads the run's data
 // and state topics over loopback UDP with the given reliability, durability and history, takes the
-// samples or never takes them, and prints one JSON line: {"matched": {topic: writers matched, ...},
+// samples or never takes them (with --multicast GROUP:PORT its readers also announce that UDP
+// multicast locator, so that writers with several such readers send each sample once), and
+// prints one JSON line: {"matched": {topic: writers matched, ...},
 // "read": {topic: n, ...}}. Exit 0 when it ran, 2 on a bad command line, 1 when Fast DDS refused an
 // entity.
+#include <fastdds/rtps/common/Locator.h>
+#include <fastrtps/utils/IPLocator.h>
 #include <spdlog/spdlog.h>
 
 #include <CLI/CLI.hpp>
@@ -29,6 +33,7 @@ struct Options {
   int history = 1;  // KEEP_LAST depth; 0 = KEEP_ALL
   bool take = true;
   double listen_s = 5;
+  std::string multicast;  // "GROUP:PORT" or ""
 };
 
 // One topic: a reader of type T with the chosen QoS and a count of what it took.
@@ -67,6 +72,14 @@ struct TypedReader : AnyReader {
       q.resource_limits().max_samples = o.history * 64;
     }
     q.data_sharing().off();
+    if (!o.multicast.empty()) {
+      const auto colon = o.multicast.rfind(':');
+      eprosima::fastrtps::rtps::Locator_t loc;
+      loc.kind = LOCATOR_KIND_UDPv4;
+      eprosima::fastrtps::rtps::IPLocator::setIPv4(loc, o.multicast.substr(0, colon));
+      loc.port = static_cast<std::uint32_t>(std::stoul(o.multicast.substr(colon + 1)));
+      q.endpoint().multicast_locator_list.push_back(loc);
+    }
     reader = sub->create_datareader(t, q);
     if (!reader) throw std::runtime_error("cannot create reader for " + name);
   }
@@ -94,6 +107,21 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0, 4096));
   app.add_option("--take", o.take, "take the samples (false: never take, the history fills)");
   app.add_option("--listen-s", o.listen_s)->check(CLI::Range(0.1, 600.0));
+  app.add_option("--multicast", o.multicast,
+                 "also a UDP multicast locator GROUP:PORT, e.g. 239.255.0.1:7900")
+      ->check([](const std::string& v) -> std::string {
+        const auto colon = v.rfind(':');
+        if (colon == std::string::npos) return "GROUP:PORT, e.g. 239.255.0.1:7900";
+        const std::string group = v.substr(0, colon), port = v.substr(colon + 1);
+        if (!eprosima::fastrtps::rtps::IPLocator::isIPv4(group) ||
+            !(std::stoi(group.substr(0, group.find('.'))) >= 224 &&
+              std::stoi(group.substr(0, group.find('.'))) <= 239))
+          return "the group must be an IPv4 multicast address (224.0.0.0 to 239.255.255.255)";
+        if (port.empty() || port.find_first_not_of("0123456789") != std::string::npos ||
+            std::stoul(port) < 1024 || std::stoul(port) > 65535)
+          return "the port must be 1024 to 65535";
+        return "";
+      });
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -4,10 +4,18 @@
 
 #include <gtest/gtest.h>
 #include <sched.h>
+#include <sys/mman.h>
+#include <sys/resource.h>
+#include <unistd.h>
 
 #include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <thread>
 
+#include "heliflex/dds/node.hpp"
+#include "heliflex/dds/thread_kinds.hpp"
 #include "heliflex/errors.hpp"
 
 using heliflex::ConfigError;
@@ -95,4 +103,56 @@ TEST(Placement, AppliedToEveryThreadOfTheProcess) {
   o.cpus = std::to_string(allowed.back() + 1);
   EXPECT_THROW(apply_placement(o, PlacementClass::kOther, 0), ConfigError);
   sched_setaffinity(0, sizeof(before), &before);
+}
+
+namespace {
+// A thread's scheduling policy and nice value from /proc (fields 41 and 19 of its stat).
+std::pair<int, int> policy_and_nice(int tid) {
+  std::ifstream f("/proc/self/task/" + std::to_string(tid) + "/stat");
+  std::string text((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+  std::istringstream rest(text.substr(text.rfind(')') + 2));  // from field 3 on
+  std::vector<std::string> fields((std::istream_iterator<std::string>(rest)),
+                                  std::istream_iterator<std::string>());
+  return {std::stoi(fields.at(41 - 3)), std::stoi(fields.at(19 - 3))};
+}
+}  // namespace
+
+// A Fast DDS participant's flow-controller threads are told apart from its others (the
+// interposed pthread_create, thread_kinds.hpp), and real time leaves them on SCHED_OTHER at
+// nice -20 while every other thread goes on SCHED_FIFO (as root; else only the first half).
+TEST(Placement, RealtimeLeavesTheBusyWaitingFastDdsThreadsOffFifo) {
+  DdsOptions o;
+  o.domain_id = 138;
+  Node node(o, "placement-test");
+  EXPECT_TRUE(thread_kinds_known());
+  const std::vector<int> busy = busy_waiting_threads();
+  ASSERT_FALSE(busy.empty()) << "no FlowControllerImpl thread seen";
+  EXPECT_LE(busy.size(), 4u);  // Fast DDS 2.9.1: its sync and async flow controllers
+  if (geteuid() != 0) GTEST_SKIP() << "SCHED_FIFO needs root";
+  ASSERT_TRUE(set_realtime_all_threads(5, "test"));
+  int fifo = 0;
+  for (const auto& e : std::filesystem::directory_iterator("/proc/self/task")) {
+    const int tid = std::stoi(e.path().filename().string());
+    const auto [policy, nice] = policy_and_nice(tid);
+    if (std::find(busy.begin(), busy.end(), tid) != busy.end()) {
+      EXPECT_EQ(policy, SCHED_OTHER) << tid;
+      EXPECT_EQ(nice, kMiddlewareNice) << tid;
+    } else {
+      EXPECT_EQ(policy, SCHED_FIFO) << tid;
+      ++fifo;
+    }
+  }
+  EXPECT_GE(fifo, 3);  // this thread and Fast DDS's receiving and event threads
+  // A thread started now inherits SCHED_FIFO.
+  int later = -1;
+  std::thread([&] { later = sched_getscheduler(0); }).join();
+  EXPECT_EQ(later, SCHED_FIFO);
+  // Back to normal for the rest of the tests.
+  const sched_param normal{};
+  for (const auto& e : std::filesystem::directory_iterator("/proc/self/task")) {
+    const int tid = std::stoi(e.path().filename().string());
+    sched_setscheduler(tid, SCHED_OTHER, &normal);
+    setpriority(PRIO_PROCESS, static_cast<id_t>(tid), 0);
+  }
+  munlockall();
 }

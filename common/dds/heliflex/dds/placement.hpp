@@ -44,16 +44,17 @@ std::string cpu_list_text(const std::vector<int>& cpus);
 std::string realtime_option_problem(const std::string& text);
 
 // Puts this process (every thread it has so far; later threads inherit) on its CPUs, and with
-// an explicit --realtime PRIO on SCHED_FIFO PRIO, before its DDS participant exists. Logs one
+// an explicit --realtime PRIO on SCHED_FIFO PRIO (set_realtime_all_threads), before its DDS
+// participant exists. Logs one
 // line of what it did. ConfigError for a CPU list this process may not use.
 void apply_placement(const PlacementOptions& o, PlacementClass cls, int default_priority);
 
-// Once the run is known: with --realtime auto and a paced run, every thread of the process on
-// SCHED_FIFO `default_priority` and memory locked. Refusals are one warning line.
+// Once the run is known: with --realtime auto and a paced run, set_realtime_all_threads.
 void apply_realtime_for_run(const PlacementOptions& o, bool paced, int default_priority);
 
-// SCHED_FIFO `priority` on every thread of this process and mlockall; false (a warning logged,
-// naming `why`) if the kernel refused.
+// SCHED_FIFO `priority` on every thread of this process but Fast DDS's busy-waiting
+// flow-controller threads (SCHED_OTHER at nice kMiddlewareNice; thread_kinds.hpp), and
+// mlockall; false (a warning logged, naming `why`) if the kernel refused SCHED_FIFO.
 bool set_realtime_all_threads(int priority, const std::string& why);
 
 }  // namespace heliflex::dds

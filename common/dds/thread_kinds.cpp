@@ -1,0 +1,115 @@
+// Which of this process's threads are Fast DDS flow-controller threads (thread_kinds.hpp).
+//
+// Fast DDS 2.9.1 starts every thread it has with std::thread. libstdc++ hands pthread_create
+// its own start routine and a std::thread::_State_impl<...> object, whose type (the symbol of
+// its vtable, which libfastrtps exports) names the member function the thread runs, e.g.
+// FlowControllerImpl<FlowControllerSyncPublishMode, ...>::run. This file defines
+// pthread_create: it calls the C library's and, for a thread whose std::thread state names a
+// FlowControllerImpl, starts it through a trampoline that records its thread id and takes it
+// off SCHED_FIFO if it inherited that (a thread started by a SCHED_FIFO thread does).
+#include "heliflex/dds/thread_kinds.hpp"
+
+#include <dlfcn.h>
+#include <pthread.h>
+#include <sched.h>
+#include <sys/resource.h>
+#include <sys/syscall.h>
+#include <unistd.h>
+
+#include <array>
+#include <atomic>
+#include <cstring>
+#include <thread>
+
+namespace heliflex::dds {
+namespace {
+
+using CreateFn = int (*)(pthread_t*, const pthread_attr_t*, void* (*)(void*), void*);
+
+CreateFn real_create() {
+  static const CreateFn f = reinterpret_cast<CreateFn>(dlsym(RTLD_NEXT, "pthread_create"));
+  return f;
+}
+
+// libstdc++'s start routine for std::thread, learnt by starting one std::thread (probe below).
+std::atomic<void* (*)(void*)> g_std_thread_routine{nullptr};
+std::atomic<bool> g_probing{false};
+
+// Thread ids of the flow-controller threads alive (0 = free slot).
+constexpr std::size_t kSlots = 64;
+std::array<std::atomic<int>, kSlots> g_busy{};
+std::atomic<bool> g_overflow{false};
+
+struct Start {
+  void* (*fn)(void*);
+  void* arg;
+};
+
+void* busy_waiter_trampoline(void* p) {
+  const Start s = *static_cast<Start*>(p);
+  delete static_cast<Start*>(p);
+  const int tid = static_cast<int>(syscall(SYS_gettid));
+  std::atomic<int>* slot = nullptr;
+  for (auto& a : g_busy) {
+    int expected = 0;
+    if (a.compare_exchange_strong(expected, tid)) {
+      slot = &a;
+      break;
+    }
+  }
+  if (!slot) g_overflow = true;
+  if (sched_getscheduler(0) == SCHED_FIFO) {
+    const sched_param normal{};
+    sched_setscheduler(0, SCHED_OTHER, &normal);
+    setpriority(PRIO_PROCESS, 0, kMiddlewareNice);  // 0: this thread (Linux)
+  }
+  void* r = s.fn(s.arg);
+  if (slot) slot->store(0);
+  return r;
+}
+
+// True if `arg` of a std::thread start is a _State_impl whose type names a flow controller.
+bool runs_flow_controller(void* arg) {
+  if (!arg) return false;
+  void* vptr = *static_cast<void**>(arg);  // a std::thread::_State is polymorphic
+  Dl_info info{};
+  if (dladdr(vptr, &info) == 0 || !info.dli_sname) return false;
+  return std::strstr(info.dli_sname, "FlowControllerImpl") != nullptr;
+}
+
+// Learns libstdc++'s std::thread start routine before main (no thread of Fast DDS exists yet).
+const bool g_probed = [] {
+  g_probing = true;
+  std::thread([] {}).join();
+  g_probing = false;
+  return true;
+}();
+
+}  // namespace
+
+std::vector<int> busy_waiting_threads() {
+  std::vector<int> tids;
+  for (const auto& a : g_busy)
+    if (const int t = a.load()) tids.push_back(t);
+  return tids;
+}
+
+bool thread_kinds_known() {
+  return g_probed && g_std_thread_routine.load() && !g_overflow;
+}
+
+}  // namespace heliflex::dds
+
+extern "C" int pthread_create(pthread_t* thread, const pthread_attr_t* attr, void* (*start)(void*),
+                              void* arg) {
+  using namespace heliflex::dds;
+  const CreateFn create = real_create();
+  if (g_probing.load()) g_std_thread_routine = start;
+  if (start == g_std_thread_routine.load() && runs_flow_controller(arg)) {
+    auto* s = new Start{start, arg};
+    const int rc = create(thread, attr, busy_waiter_trampoline, s);
+    if (rc != 0) delete s;
+    return rc;
+  }
+  return create(thread, attr, start, arg);
+}
