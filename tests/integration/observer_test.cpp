@@ -173,6 +173,45 @@ TEST_F(Observers, RequiredMonitorsAreWaitedFor) {
       << rep.dump();
 }
 
+// Outside readers that share a UDP multicast locator (idl/README.md "Attaching your own
+// subscriber"): the writers send each sample once to the group, every reader gets the topics,
+// and the run stays byte-identical to heliflex-sim. What it saves is measured, not asserted
+// (observer_bench.sh mbe2, mbe4).
+TEST_F(Observers, ReadersOnAMulticastLocatorGetEveryTopic) {
+  init(139);
+  const auto sc = write_scenario("s.yaml", two_mass_scenario(2.0, "real_time"));
+  run_sim(sc, "sim");
+  std::vector<std::unique_ptr<Process>> readers;
+  for (int i = 0; i < 2; ++i)
+    readers.push_back(std::make_unique<Process>(
+        bin("heliflex-qos-reader"),
+        std::vector<std::string>{"--domain", std::to_string(domain_), "--reliability",
+                                 "best_effort", "--listen-s", "5", "--multicast",
+                                 "239.255.0.1:" + std::to_string(17900 + domain_)},
+        (dir_ / ("reader" + std::to_string(i) + ".log")).string()));
+  std::this_thread::sleep_for(1s);  // the readers are there before the run starts
+  FullRun r = start_all(sc, dir_ / "out", /*with_monitor=*/true);
+  expect_all_exit(r, 0);
+  expect_same_as_sim(dir_ / "out");
+  for (int i = 0; i < 2; ++i) {
+    ASSERT_TRUE(readers[i]->wait_for(kProcessDeadline));
+    EXPECT_EQ(*readers[i]->exit_code(), 0);
+    const std::string text = log("reader" + std::to_string(i));
+    const auto start = text.rfind("{\"matched\"");
+    ASSERT_NE(start, std::string::npos) << text;
+    const auto j = nlohmann::json::parse(text.substr(start, text.find('\n', start) - start));
+    for (const char* t : {"ControlInputs", "AirframeState", "RotorLoads", "RotorState"})
+      EXPECT_GT(j["read"][t].get<long long>(), 0) << t << ": " << text;
+  }
+  auto bad = std::make_unique<Process>(
+      bin("heliflex-qos-reader"),
+      std::vector<std::string>{"--domain", std::to_string(domain_), "--multicast", "10.0.0.1:7900"},
+      (dir_ / "bad.log").string());
+  ASSERT_TRUE(bad->wait_for(kProcessDeadline));
+  EXPECT_EQ(*bad->exit_code(), 2);
+  EXPECT_NE(log("bad").find("IPv4 multicast address"), std::string::npos) << log("bad");
+}
+
 // heliflex-relay writes the run's per-step topics again on another domain: a reader there gets
 // every topic (decimated with --rate), and the run (beside its monitor) stays byte-identical to
 // heliflex-sim. A relay to the run's own domain is refused; --duration-s ends one.
