@@ -40,14 +40,18 @@ constexpr std::size_t kSlots = 64;
 std::array<std::atomic<int>, kSlots> g_busy{};
 std::atomic<bool> g_overflow{false};
 
+// On the creating thread's stack: it waits until the new thread has registered itself, so that
+// busy_waiting_threads() lists a flow-controller thread as soon as its participant exists.
 struct Start {
   void* (*fn)(void*);
   void* arg;
+  std::atomic<int> registered{0};
 };
 
 void* busy_waiter_trampoline(void* p) {
-  const Start s = *static_cast<Start*>(p);
-  delete static_cast<Start*>(p);
+  auto* start = static_cast<Start*>(p);
+  void* (*const fn)(void*) = start->fn;
+  void* const arg = start->arg;
   const int tid = static_cast<int>(syscall(SYS_gettid));
   std::atomic<int>* slot = nullptr;
   for (auto& a : g_busy) {
@@ -63,7 +67,9 @@ void* busy_waiter_trampoline(void* p) {
     sched_setscheduler(0, SCHED_OTHER, &normal);
     setpriority(PRIO_PROCESS, 0, kMiddlewareNice);  // 0: this thread (Linux)
   }
-  void* r = s.fn(s.arg);
+  start->registered.store(1);
+  start->registered.notify_one();  // `start` is not touched after this
+  void* r = fn(arg);
   if (slot) slot->store(0);
   return r;
 }
@@ -106,9 +112,9 @@ extern "C" int pthread_create(pthread_t* thread, const pthread_attr_t* attr, voi
   const CreateFn create = real_create();
   if (g_probing.load()) g_std_thread_routine = start;
   if (start == g_std_thread_routine.load() && runs_flow_controller(arg)) {
-    auto* s = new Start{start, arg};
-    const int rc = create(thread, attr, busy_waiter_trampoline, s);
-    if (rc != 0) delete s;
+    Start s{start, arg};
+    const int rc = create(thread, attr, busy_waiter_trampoline, &s);
+    if (rc == 0) s.registered.wait(0);
     return rc;
   }
   return create(thread, attr, start, arg);
