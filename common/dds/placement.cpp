@@ -4,7 +4,6 @@
 #include <sched.h>
 #include <spdlog/spdlog.h>
 #include <sys/mman.h>
-#include <sys/resource.h>
 #include <sys/syscall.h>
 #include <unistd.h>
 
@@ -160,29 +159,29 @@ void apply_realtime_for_run(const PlacementOptions& o, bool paced, int default_p
 }
 
 bool set_realtime_all_threads(int priority, const std::string& why) {
-  // Every thread on SCHED_FIFO but Fast DDS's flow-controller threads, which busy-wait and go
-  // on SCHED_OTHER at nice kMiddlewareNice (thread_kinds.hpp says why and how they are known).
-  // Threads started later inherit SCHED_FIFO; a flow-controller thread takes itself off it.
+  // Every thread on SCHED_FIFO `priority` but Fast DDS's flow-controller threads, which
+  // busy-wait and go one priority lower (thread_kinds.hpp says why and how they are known).
+  // Threads started later inherit SCHED_FIFO; a flow-controller thread puts itself lower.
   const bool known = thread_kinds_known();
   const std::vector<int> busy = busy_waiting_threads();
   const int self = static_cast<int>(syscall(SYS_gettid));
-  const auto is_busy = [&](int tid) {
-    // Not told apart: only this thread on SCHED_FIFO (slower, but nothing can spin at FIFO).
-    if (!known) return tid != self;
-    return std::find(busy.begin(), busy.end(), tid) != busy.end();
-  };
   sched_param sp{};
   sp.sched_priority = priority;
   const sched_param normal{};
-  int err = 0, niced = 0;
+  int err = 0, lower = 0;
   for (int tid : thread_ids()) {
-    if (is_busy(tid)) {
-      if (sched_setscheduler(tid, SCHED_OTHER, &normal) == 0)
-        setpriority(PRIO_PROCESS, static_cast<id_t>(tid), kMiddlewareNice);
-      ++niced;
-    } else if (sched_setscheduler(tid, SCHED_FIFO, &sp) != 0 && err == 0) {
-      err = errno;
+    int rc = 0;
+    if (!known) {
+      // Not told apart: only this thread on SCHED_FIFO (slower, but nothing can spin at FIFO).
+      rc = tid == self ? sched_setscheduler(tid, SCHED_FIFO, &sp)
+                       : sched_setscheduler(tid, SCHED_OTHER, &normal);
+    } else if (std::find(busy.begin(), busy.end(), tid) != busy.end()) {
+      rc = set_busy_waiter_scheduling(tid, priority) ? 0 : -1;
+      ++lower;
+    } else {
+      rc = sched_setscheduler(tid, SCHED_FIFO, &sp);
     }
+    if (rc != 0 && err == 0) err = errno;
   }
   if (err != 0) {
     spdlog::warn(
@@ -194,16 +193,15 @@ bool set_realtime_all_threads(int priority, const std::string& why) {
   if (!known)
     spdlog::warn(
         "real time: Fast DDS's flow-controller threads not told apart (thread_kinds.hpp): only "
-        "the step loop's thread on SCHED_FIFO, the others at nice {}",
-        kMiddlewareNice);
+        "the step loop's thread on SCHED_FIFO");
   if (mlockall(MCL_CURRENT | MCL_FUTURE) != 0)
     spdlog::warn("real time: mlockall refused ({}); going on with SCHED_FIFO {} unlocked",
                  std::strerror(errno), priority);
   else
     spdlog::info(
-        "real time: SCHED_FIFO {} and memory locked ({}); {} busy-waiting Fast DDS threads at "
-        "nice {}",
-        priority, why, niced, kMiddlewareNice);
+        "real time: SCHED_FIFO {} and memory locked ({}); Fast DDS's busy-waiting threads ({}) "
+        "at {}",
+        priority, why, lower, priority - 1);
   return true;
 }
 

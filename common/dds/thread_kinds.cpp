@@ -5,14 +5,13 @@
 // its vtable, which libfastrtps exports) names the member function the thread runs, e.g.
 // FlowControllerImpl<FlowControllerSyncPublishMode, ...>::run. This file defines
 // pthread_create: it calls the C library's and, for a thread whose std::thread state names a
-// FlowControllerImpl, starts it through a trampoline that records its thread id and takes it
-// off SCHED_FIFO if it inherited that (a thread started by a SCHED_FIFO thread does).
+// FlowControllerImpl, starts it through a trampoline that records its thread id and, if it
+// inherited SCHED_FIFO (a thread started by a SCHED_FIFO thread does), puts it one priority lower.
 #include "heliflex/dds/thread_kinds.hpp"
 
 #include <dlfcn.h>
 #include <pthread.h>
 #include <sched.h>
-#include <sys/resource.h>
 #include <sys/syscall.h>
 #include <unistd.h>
 
@@ -62,10 +61,11 @@ void* busy_waiter_trampoline(void* p) {
     }
   }
   if (!slot) g_overflow = true;
+  // Started by a SCHED_FIFO thread: one priority below it (busy_waiter_priority).
   if (sched_getscheduler(0) == SCHED_FIFO) {
-    const sched_param normal{};
-    sched_setscheduler(0, SCHED_OTHER, &normal);
-    setpriority(PRIO_PROCESS, 0, kMiddlewareNice);  // 0: this thread (Linux)
+    sched_param sp{};
+    sched_getparam(0, &sp);
+    set_busy_waiter_scheduling(0, sp.sched_priority);
   }
   start->registered.store(1);
   start->registered.notify_one();  // `start` is not touched after this
@@ -92,6 +92,16 @@ const bool g_probed = [] {
 }();
 
 }  // namespace
+
+bool set_busy_waiter_scheduling(int tid, int priority) {
+  if (priority > 1) {
+    sched_param sp{};
+    sp.sched_priority = priority - 1;
+    return sched_setscheduler(tid, SCHED_FIFO, &sp) == 0;
+  }
+  const sched_param normal{};
+  return sched_setscheduler(tid, SCHED_OTHER, &normal) == 0;
+}
 
 std::vector<int> busy_waiting_threads() {
   std::vector<int> tids;

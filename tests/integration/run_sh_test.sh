@@ -115,18 +115,18 @@ for _ in $(seq 1 1200); do
   sleep 0.1
   f="$(sed -n 's/.*output \(.*\)$/\1/p' "$work/restart.log" | head -1)"
   if [ -n "$f" ] && [ -f "$f/controls.csv" ] && [ "$(wc -l <"$f/controls.csv")" -gt 600 ]; then
-    # Mid-flight, as root: each service's threads on SCHED_FIFO, but Fast DDS's busy-waiting
-    # flow-controller threads on SCHED_OTHER at nice -20 (thread_kinds.hpp says why).
+    # Mid-flight, as root: each service's threads on SCHED_FIFO 50, but Fast DDS's busy-waiting
+    # flow-controller threads one lower, 49 (thread_kinds.hpp says why).
     if [ "$(id -u)" = 0 ]; then
       for svc in rotor airframe controls; do
         pid="$(pgrep -f "heliflex-$svc --domain $domain" | head -1)"
-        # /proc stat fields after the name: policy (1 = SCHED_FIFO) and nice, per thread.
-        sched="$(for t in /proc/"$pid"/task/*; do sed 's/.*) //' "$t/stat" | awk '{print $39 ":" $17}'; done)"
-        fifo="$(grep -c '^1:' <<<"$sched" || true)"
-        other="$(grep -c '^0:' <<<"$sched" || true)"
-        niced="$(grep -c '^0:-20$' <<<"$sched" || true)"
-        [ "$fifo" -ge 3 ] && [ "$other" -ge 1 ] && [ "$other" = "$niced" ] ||
-          { echo "$svc: threads (policy:nice) $(tr '\n' ' ' <<<"$sched"); want SCHED_FIFO but the flow controllers at nice -20"; exit 1; }
+        # /proc stat fields after the name: policy (1 = SCHED_FIFO) and real-time priority.
+        sched="$(for t in /proc/"$pid"/task/*; do sed 's/.*) //' "$t/stat" | awk '{print $39 ":" $38}'; done)"
+        at50="$(grep -c '^1:50$' <<<"$sched" || true)"
+        at49="$(grep -c '^1:49$' <<<"$sched" || true)"
+        all="$(wc -l <<<"$sched")"
+        [ "$at50" -ge 3 ] && [ "$at49" -ge 1 ] && [ $((at50 + at49)) = "$all" ] ||
+          { echo "$svc: threads (policy:priority) $(tr '\n' ' ' <<<"$sched"); want SCHED_FIFO 50, the flow controllers 49"; exit 1; }
       done
     fi
     pkill -9 -f "heliflex-rotor --domain $domain" && killed=1

@@ -5,7 +5,6 @@
 #include <gtest/gtest.h>
 #include <sched.h>
 #include <sys/mman.h>
-#include <sys/resource.h>
 #include <unistd.h>
 
 #include <cstdlib>
@@ -106,21 +105,21 @@ TEST(Placement, AppliedToEveryThreadOfTheProcess) {
 }
 
 namespace {
-// A thread's scheduling policy and nice value from /proc (fields 41 and 19 of its stat).
-std::pair<int, int> policy_and_nice(int tid) {
+// A thread's scheduling policy and real-time priority from /proc (fields 41 and 40 of its stat).
+std::pair<int, int> policy_and_priority(int tid) {
   std::ifstream f("/proc/self/task/" + std::to_string(tid) + "/stat");
   std::string text((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
   std::istringstream rest(text.substr(text.rfind(')') + 2));  // from field 3 on
   std::vector<std::string> fields((std::istream_iterator<std::string>(rest)),
                                   std::istream_iterator<std::string>());
-  return {std::stoi(fields.at(41 - 3)), std::stoi(fields.at(19 - 3))};
+  return {std::stoi(fields.at(41 - 3)), std::stoi(fields.at(40 - 3))};
 }
 }  // namespace
 
 // A Fast DDS participant's flow-controller threads are told apart from its others (the
-// interposed pthread_create, thread_kinds.hpp), and real time leaves them on SCHED_OTHER at
-// nice -20 while every other thread goes on SCHED_FIFO (as root; else only the first half).
-TEST(Placement, RealtimeLeavesTheBusyWaitingFastDdsThreadsOffFifo) {
+// interposed pthread_create, thread_kinds.hpp), and real time puts them one SCHED_FIFO priority
+// below every other thread (as root; else only the first half).
+TEST(Placement, RealtimePutsTheBusyWaitingFastDdsThreadsOnePriorityLower) {
   DdsOptions o;
   o.domain_id = 138;
   Node node(o, "placement-test");
@@ -133,17 +132,23 @@ TEST(Placement, RealtimeLeavesTheBusyWaitingFastDdsThreadsOffFifo) {
   int fifo = 0;
   for (const auto& e : std::filesystem::directory_iterator("/proc/self/task")) {
     const int tid = std::stoi(e.path().filename().string());
-    const auto [policy, nice] = policy_and_nice(tid);
+    const auto [policy, priority] = policy_and_priority(tid);
+    EXPECT_EQ(policy, SCHED_FIFO) << tid;
     if (std::find(busy.begin(), busy.end(), tid) != busy.end()) {
-      EXPECT_EQ(policy, SCHED_OTHER) << tid;
-      EXPECT_EQ(nice, kMiddlewareNice) << tid;
+      EXPECT_EQ(priority, 4) << tid;
     } else {
-      EXPECT_EQ(policy, SCHED_FIFO) << tid;
+      EXPECT_EQ(priority, 5) << tid;
       ++fifo;
     }
   }
   EXPECT_GE(fifo, 3);  // this thread and Fast DDS's receiving and event threads
-  // A thread started now inherits SCHED_FIFO.
+  // A thread started now inherits SCHED_FIFO; a new participant's flow controller goes lower.
+  DdsOptions o2;
+  o2.domain_id = 138;
+  Node second(o2, "placement-test-2");
+  const std::vector<int> busy2 = busy_waiting_threads();
+  ASSERT_GT(busy2.size(), busy.size());
+  for (int tid : busy2) EXPECT_EQ(policy_and_priority(tid), std::make_pair(SCHED_FIFO, 4)) << tid;
   int later = -1;
   std::thread([&] { later = sched_getscheduler(0); }).join();
   EXPECT_EQ(later, SCHED_FIFO);
@@ -152,7 +157,6 @@ TEST(Placement, RealtimeLeavesTheBusyWaitingFastDdsThreadsOffFifo) {
   for (const auto& e : std::filesystem::directory_iterator("/proc/self/task")) {
     const int tid = std::stoi(e.path().filename().string());
     sched_setscheduler(tid, SCHED_OTHER, &normal);
-    setpriority(PRIO_PROCESS, static_cast<id_t>(tid), 0);
   }
   munlockall();
 }

@@ -53,8 +53,8 @@ void apply_placement(const PlacementOptions& o, PlacementClass cls, int default_
 void apply_realtime_for_run(const PlacementOptions& o, bool paced, int default_priority);
 
 // SCHED_FIFO `priority` on every thread of this process but Fast DDS's busy-waiting
-// flow-controller threads (SCHED_OTHER at nice kMiddlewareNice; thread_kinds.hpp), and
-// mlockall; false (a warning logged, naming `why`) if the kernel refused SCHED_FIFO.
+// flow-controller threads (SCHED_FIFO priority - 1; thread_kinds.hpp), and mlockall; false (a
+// warning logged, naming `why`) if the kernel refused SCHED_FIFO.
 bool set_realtime_all_threads(int priority, const std::string& why);
 
 }  // namespace heliflex::dds
