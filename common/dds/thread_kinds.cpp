@@ -17,6 +17,8 @@
 
 #include <array>
 #include <atomic>
+#include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <thread>
 
@@ -26,7 +28,15 @@ namespace {
 using CreateFn = int (*)(pthread_t*, const pthread_attr_t*, void* (*)(void*), void*);
 
 CreateFn real_create() {
-  static const CreateFn f = reinterpret_cast<CreateFn>(dlsym(RTLD_NEXT, "pthread_create"));
+  static const CreateFn f = [] {
+    auto* next = reinterpret_cast<CreateFn>(dlsym(RTLD_NEXT, "pthread_create"));
+    if (!next) {
+      std::fprintf(stderr, "heliflex_dds: the C library's pthread_create not found (%s)\n",
+                   dlerror());
+      std::abort();
+    }
+    return next;
+  }();
   return f;
 }
 
@@ -61,7 +71,7 @@ void* busy_waiter_trampoline(void* p) {
     }
   }
   if (!slot) g_overflow = true;
-  // Started by a SCHED_FIFO thread: one priority below it (busy_waiter_priority).
+  // Started by a SCHED_FIFO thread: one priority below it (set_busy_waiter_scheduling).
   if (sched_getscheduler(0) == SCHED_FIFO) {
     sched_param sp{};
     sched_getparam(0, &sp);
