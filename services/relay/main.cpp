@@ -88,6 +88,15 @@ int main(int argc, char** argv) {
       });
       spdlog::info("relaying domain {} to domain {}{}", cli.dds.domain_id, to_domain,
                    rate_hz > 0 ? fmt::format(" at most {} samples/s per topic", rate_hz) : "");
+      // "ControlInputs 1200 (readers 2), ...": each topic's samples relayed so far.
+      const auto counts = [&](bool with_readers) {
+        std::string out;
+        for_each_per_topic(legs, [&](auto& leg, const auto& t) {
+          out += fmt::format("{}{} {}", out.empty() ? "" : ", ", t.recorded.idl, leg.relayed);
+          if (with_readers) out += fmt::format(" (readers {})", leg.writer.matched());
+        });
+        return out;
+      };
       const auto start = SteadyClock::now();
       auto last_line = start;
       while (!g_stop_requested && (duration_s <= 0 || seconds_since(start) < duration_s)) {
@@ -101,19 +110,10 @@ int main(int argc, char** argv) {
         });
         if (SteadyClock::now() - last_line >= std::chrono::seconds(5)) {
           last_line = SteadyClock::now();
-          std::string counts;
-          for_each_per_topic(legs, [&](auto& leg, const auto& t) {
-            counts += fmt::format("{}{} {} (readers {})", counts.empty() ? "" : ", ",
-                                  t.recorded.idl, leg.relayed, leg.writer.matched());
-          });
-          spdlog::info("relayed {}", counts);
+          spdlog::info("relayed {}", counts(true));
         }
       }
-      std::string counts;
-      for_each_per_topic(legs, [&](auto& leg, const auto& t) {
-        counts += fmt::format("{}{} {}", counts.empty() ? "" : ", ", t.recorded.idl, leg.relayed);
-      });
-      spdlog::info("relayed {}", counts);
+      spdlog::info("relayed {}", counts(false));
       rc = g_stop_requested ? exit_code::kSignal : exit_code::kOk;
       arm_exit_watchdog(rc);
     }

@@ -31,11 +31,7 @@ std::optional<int> RoleLoop::trim_loop() {
         spdlog::error("trim did not converge: waiting for the supervisor to end the run");
         continue;
       }
-      TrimSolution t = from_idl(result);
-      const RotorHeld none;  // what a role that saw no rotor answer knows of the last one
-      t.tail_inflow = 0;
-      t.rotor_force = none.force;
-      t.rotor_moment = none.moment;
+      TrimSolution t = from_idl(result);  // no tail inflow, no rotor loads: the airframe's
       model_->complete_trim(t);
       const Scenario trimmed = scenario_;
       scenario_ = flight_scenario(scenario_, t);

@@ -19,6 +19,7 @@
 #include <fastdds/dds/topic/Topic.hpp>
 #include <iostream>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <thread>
 
 #include "heliflex/dds/service_base.hpp"
@@ -33,8 +34,25 @@ struct Options {
   int history = 1;  // KEEP_LAST depth; 0 = KEEP_ALL
   bool take = true;
   double listen_s = 5;
-  std::string multicast;  // "GROUP:PORT" or ""
+  std::optional<eprosima::fastrtps::rtps::Locator_t> multicast;  // --multicast GROUP:PORT
 };
+
+// --multicast's value as a UDPv4 locator into `loc`; "" or what is wrong with it.
+std::string parse_multicast(const std::string& v, eprosima::fastrtps::rtps::Locator_t& loc) {
+  using eprosima::fastrtps::rtps::IPLocator;
+  const auto colon = v.rfind(':');
+  if (colon == std::string::npos) return "GROUP:PORT, e.g. 239.255.0.1:7900";
+  const std::string group = v.substr(0, colon), port = v.substr(colon + 1);
+  loc.kind = LOCATOR_KIND_UDPv4;
+  if (!IPLocator::isIPv4(group) || !IPLocator::setIPv4(loc, group) || !IPLocator::isMulticast(loc))
+    return "the group must be an IPv4 multicast address (224.0.0.0 to 239.255.255.255)";
+  if (port.empty() || port.size() > 5 ||
+      port.find_first_not_of("0123456789") != std::string::npos || std::stoul(port) < 1024 ||
+      std::stoul(port) > 65535)
+    return "the port must be 1024 to 65535";
+  loc.port = static_cast<std::uint32_t>(std::stoul(port));
+  return "";
+}
 
 // One topic: a reader of type T with the chosen QoS and a count of what it took.
 struct AnyReader {
@@ -72,14 +90,7 @@ struct TypedReader : AnyReader {
       q.resource_limits().max_samples = o.history * 64;
     }
     q.data_sharing().off();
-    if (!o.multicast.empty()) {
-      const auto colon = o.multicast.rfind(':');
-      eprosima::fastrtps::rtps::Locator_t loc;
-      loc.kind = LOCATOR_KIND_UDPv4;
-      eprosima::fastrtps::rtps::IPLocator::setIPv4(loc, o.multicast.substr(0, colon));
-      loc.port = static_cast<std::uint32_t>(std::stoul(o.multicast.substr(colon + 1)));
-      q.endpoint().multicast_locator_list.push_back(loc);
-    }
+    if (o.multicast) q.endpoint().multicast_locator_list.push_back(*o.multicast);
     reader = sub->create_datareader(t, q);
     if (!reader) throw std::runtime_error("cannot create reader for " + name);
   }
@@ -107,20 +118,12 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0, 4096));
   app.add_option("--take", o.take, "take the samples (false: never take, the history fills)");
   app.add_option("--listen-s", o.listen_s)->check(CLI::Range(0.1, 600.0));
-  app.add_option("--multicast", o.multicast,
+  std::string multicast;
+  app.add_option("--multicast", multicast,
                  "also a UDP multicast locator GROUP:PORT, e.g. 239.255.0.1:7900")
-      ->check([](const std::string& v) -> std::string {
-        const auto colon = v.rfind(':');
-        if (colon == std::string::npos) return "GROUP:PORT, e.g. 239.255.0.1:7900";
-        const std::string group = v.substr(0, colon), port = v.substr(colon + 1);
-        if (!eprosima::fastrtps::rtps::IPLocator::isIPv4(group) ||
-            !(std::stoi(group.substr(0, group.find('.'))) >= 224 &&
-              std::stoi(group.substr(0, group.find('.'))) <= 239))
-          return "the group must be an IPv4 multicast address (224.0.0.0 to 239.255.255.255)";
-        if (port.empty() || port.find_first_not_of("0123456789") != std::string::npos ||
-            std::stoul(port) < 1024 || std::stoul(port) > 65535)
-          return "the port must be 1024 to 65535";
-        return "";
+      ->check([](const std::string& v) {
+        eprosima::fastrtps::rtps::Locator_t loc;
+        return parse_multicast(v, loc);
       });
   try {
     app.parse(argc, argv);
@@ -128,6 +131,7 @@ int main(int argc, char** argv) {
     const int rc = app.exit(e);
     return rc == 0 ? 0 : 2;
   }
+  if (!multicast.empty()) parse_multicast(multicast, o.multicast.emplace());  // checked above
   setup_logging("qos-reader", "warn");
   try {
     cli.place();
